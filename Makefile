@@ -1,0 +1,32 @@
+# Quick start: `make demo` (set up and run the descent presets), `make test` (set up and test).
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/flighttrain run descent-fast -o out/descent-fast --overwrite
+	$(BIN)/flighttrain run descent-slow -o out/descent-slow --overwrite
+	$(BIN)/flighttrain compare out/descent-fast out/descent-slow -o out/compare
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests bench
+	$(BIN)/ruff format --check src tests bench
+	$(BIN)/mypy
+
+test: lint
+	$(BIN)/pytest
+
+bench: $(STAMP)
+	$(BIN)/python bench/descent.py
+
+clean:
+	rm -rf $(VENV) out

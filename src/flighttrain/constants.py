@@ -1,0 +1,35 @@
+"""Physical constants shared by every model. SI units.
+
+Sources are named beside each value; MODEL.md section 10 collects them.
+"""
+
+#: Universal gas constant [J/(kmol K)] (MODEL.md sec. 10; CODATA 8314.46).
+R_UNIVERSAL = 8314.46
+
+#: Molar masses [kg/kmol] (MODEL.md sec. 10).
+MOLAR_MASS = {
+    "helium": 4.0026,
+    "hydrogen": 2.016,
+    "earth_air": 28.9645,
+    "co2": 44.01,
+    "n2": 28.013,
+}
+
+#: Standard gravity [m/s^2] (USSA 1976, NASA-TM-X-74335).
+G0_EARTH = 9.80665
+
+#: Earth radius used by USSA 1976 for geopotential altitude [m].
+R_EARTH = 6356766.0
+
+
+def specific_gas_constant(molar_mass: float) -> float:
+    """Specific gas constant R = R0 / mu [J/(kg K)] (MODEL.md sec. 4).
+
+    Parameters
+    ----------
+    molar_mass
+        Molar mass of the gas [kg/kmol].
+    """
+    if molar_mass <= 0.0:
+        raise ValueError(f"molar_mass must be positive, got {molar_mass}")
+    return R_UNIVERSAL / molar_mass

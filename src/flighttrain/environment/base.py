@@ -1,0 +1,96 @@
+"""The environment interface and the tabulated form the numeric core reads.
+
+Every planet implements `Environment`; the compiled model never calls it in the hot path.
+It asks once, at build time, for an `AtmosphereTable`: uniform altitude grid, temperature
+and log-pressure/log-density, interpolated linearly (log-linear for p and rho). With the
+default 5-m spacing the interpolation error of ln p is below 1e-8 for USSA76
+(second derivative of ln p about 3e-9 m^-2; error h^2/8 times that).
+"""
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclass(frozen=True)
+class EnvironmentState:
+    """Ambient state at one or more altitudes. SI units."""
+
+    pressure: NDArray[np.float64]  #: [Pa]
+    temperature: NDArray[np.float64]  #: [K]
+    density: NDArray[np.float64]  #: [kg/m^3]
+    gravity: NDArray[np.float64]  #: magnitude of gravitational acceleration [m/s^2]
+
+
+class Environment(Protocol):
+    """What a planet's atmosphere model provides."""
+
+    name: str
+    #: Specific gas constant of the ambient atmosphere [J/(kg K)].
+    gas_constant: float
+    #: Surface gravity [m/s^2].
+    g0: float
+    #: Planet radius for inverse-square gravity [m].
+    radius: float
+    #: Altitude range where the model is valid [m].
+    h_min: float
+    h_max: float
+
+    def state(self, altitude: NDArray[np.float64] | float) -> EnvironmentState:
+        """Ambient state at geometric altitude(s) [m]."""
+        ...
+
+
+@dataclass(frozen=True)
+class AtmosphereTable:
+    """Uniform-grid atmosphere for the numeric core.
+
+    Columns of `data`: temperature [K], ln pressure [ln Pa], ln density [ln kg/m^3].
+    """
+
+    h0: float  #: first altitude [m]
+    dh: float  #: spacing [m]
+    data: NDArray[np.float64]  #: shape (n, 3)
+    gas_constant: float  #: ambient specific gas constant [J/(kg K)]
+    g0: float  #: surface gravity [m/s^2]
+    radius: float  #: planet radius [m]; 0 selects uniform gravity
+
+    @classmethod
+    def from_environment(
+        cls,
+        env: Environment,
+        h_lo: float,
+        h_hi: float,
+        dh: float = 5.0,
+        inverse_square_gravity: bool = False,
+    ) -> "AtmosphereTable":
+        """Tabulate `env` on [h_lo, h_hi] (clipped to its validity range) every `dh` metres."""
+        lo = max(h_lo, env.h_min)
+        hi = min(h_hi, env.h_max)
+        if hi <= lo:
+            raise ValueError(
+                f"altitude range [{h_lo}, {h_hi}] m lies outside the {env.name} model "
+                f"([{env.h_min}, {env.h_max}] m)"
+            )
+        n = int(np.ceil((hi - lo) / dh)) + 1
+        h = lo + dh * np.arange(n)
+        h[-1] = min(h[-1], env.h_max)
+        st = env.state(h)
+        data = np.column_stack([st.temperature, np.log(st.pressure), np.log(st.density)])
+        return cls(
+            h0=lo,
+            dh=dh,
+            data=np.ascontiguousarray(data),
+            gas_constant=env.gas_constant,
+            g0=env.g0,
+            radius=env.radius if inverse_square_gravity else 0.0,
+        )
+
+    def as_array(self) -> NDArray[np.float64]:
+        """Flat header + table for the compiled core: [h0, dh, n, R_amb, g0, radius, data...]."""
+        head = np.array(
+            [self.h0, self.dh, float(len(self.data)), self.gas_constant, self.g0, self.radius]
+        )
+        return np.concatenate([head, self.data.ravel()])

@@ -1,0 +1,1 @@
+"""State layout, model compilation, force assembly and Jacobian."""

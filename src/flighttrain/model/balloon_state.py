@@ -1,0 +1,64 @@
+"""Balloon size, gas and added mass at a time and altitude (paper Sec. II.A, V.A)."""
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.model.layout import (
+    A_RAMB,
+    B_CA,
+    B_ENV,
+    B_FRAC,
+    B_RLIFT,
+    B_SUPERHEAT,
+    BI_KIND,
+    BI_TAB0,
+    BI_TABN,
+    INFLATION_RADIUS,
+)
+from flighttrain.model.lookup import atmosphere, piecewise_linear
+from flighttrain.physics._jit import jit
+from flighttrain.physics.balloon import added_mass, gas_mass
+from flighttrain.physics.gas import gas_density, sphere_radius, sphere_volume
+
+
+@jit
+def balloon_properties(
+    t: float,
+    h: float,
+    vz: float,
+    bi: NDArray[np.int64],
+    bf: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """(radius [m], volume [m^3], dV/dt [m^3/s], inertial mass [kg], gravitating mass [kg],
+    added mass [kg], d(added mass)/dt [kg/s], rho_ambient [kg/m^3]) of one balloon.
+
+    Radius table: V = (4/3) pi R(t)^3. Gas-mass table: the lift gas of mass m(t) fills the
+    fraction a of V at its local density, V = m / (a rho_lift(h)) (Sec. V.A). The
+    added-mass rate d(C_a rho V)/dt = C_a (rho dV/dt + V drho/dh vz) enters the force
+    -d/dt(m_a (v - U)) (Ohl, Tijink & Prosperetti 2003, JFM 482).
+    """
+    temp, p, rho, dtemp, dlnp, dlnr, g = atmosphere(atm, h)
+    t_gas = temp + bf[B_SUPERHEAT]
+    rho_lift = gas_density(p, bf[B_RLIFT], t_gas)
+    rho_amb_gas = gas_density(p, atm[A_RAMB], t_gas)
+    value, slope = piecewise_linear(infl, bi[BI_TAB0], bi[BI_TABN], t)
+    frac = bf[B_FRAC]
+    if bi[BI_KIND] == INFLATION_RADIUS:
+        radius = value
+        volume = sphere_volume(radius)
+        volume_rate = 4.0 * math.pi * radius * radius * slope
+    else:
+        volume = value / (frac * rho_lift)
+        radius = sphere_radius(volume)
+        # d ln rho_lift / dt = (dlnp/dh - dT/dh / T_gas) vz at constant superheat
+        dln_rho_lift = (dlnp - dtemp / t_gas) * vz
+        volume_rate = slope / (frac * rho_lift) - volume * dln_rho_lift
+    m_gas = gas_mass(volume, frac, rho_lift, rho_amb_gas)
+    m_add = added_mass(rho, volume, bf[B_CA])
+    m_add_rate = bf[B_CA] * (rho * volume_rate + volume * rho * dlnr * vz)
+    m_grav = bf[B_ENV] + m_gas
+    return radius, volume, volume_rate, m_grav + m_add, m_grav, m_add, m_add_rate, rho

@@ -1,0 +1,210 @@
+"""Compile a validated scenario into the flat arrays of the numeric core.
+
+Topology (MODEL.md sec. 2): the train's bodies become nodes; a tether of n segments adds
+n - 1 interior nodes. A segment's mass rho_l l0 is lumped half at each end: interior
+nodes carry one segment's mass, and the two end halves go to the bodies at the ends of
+the tether (for a balloon, to its envelope mass; for an anchor, nowhere).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.constants import MOLAR_MASS, specific_gas_constant
+from flighttrain.environment import AtmosphereTable, get_environment
+from flighttrain.model import layout as L
+from flighttrain.model.balloon_state import balloon_properties
+from flighttrain.physics.tether import damping_from_ratio
+from flighttrain.scenario.schema import Anchor, Balloon, Parachute, PointMass, Scenario, Tether
+
+
+@dataclass(frozen=True)
+class Model:
+    """A scenario compiled for the numeric core, with the names that label its arrays."""
+
+    scenario: Scenario
+    layout: L.StateLayout
+    node_f: NDArray[np.float64]
+    link_i: NDArray[np.int64]
+    link_f: NDArray[np.float64]
+    bal_i: NDArray[np.int64]
+    bal_f: NDArray[np.float64]
+    infl: NDArray[np.float64]
+    atm: NDArray[np.float64]
+    wind: NDArray[np.float64]
+    node_names: list[str]
+    link_names: list[str]
+    #: train item name -> node indices (a body: one; a tether: its interior nodes)
+    item_nodes: dict[str, list[int]]
+    #: tether name -> its link (segment) indices, bottom to top
+    item_links: dict[str, list[int]]
+    #: times where the right-hand side has a kink (inflation knots) [s]
+    breakpoints: list[float] = field(default_factory=list)
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes (bodies and interior tether nodes)."""
+        return int(self.node_f.shape[0])
+
+    def args(self, link_f: NDArray[np.float64] | None = None) -> tuple[NDArray, ...]:  # type: ignore[type-arg]
+        """The argument tuple of `forces.rhs` / `jacobian.jacobian` after (t, y, out)."""
+        work = np.zeros((self.n_nodes + len(self.bal_i), 4))
+        return (
+            self.node_f,
+            self.layout.node_offset,
+            self.link_i,
+            self.link_f if link_f is None else link_f,
+            self.bal_i,
+            self.bal_f,
+            self.infl,
+            self.atm,
+            self.wind,
+            work,
+        )
+
+    def node_index(self, item: str) -> int:
+        """Node index of the body called `item`."""
+        return self.item_nodes[item][0]
+
+
+def _node_row(mass: float, cds: float = 0.0, addvol: float = 0.0, fixed: bool = False) -> list[float]:
+    row = [0.0] * L.N_COLS
+    row[L.N_MASS] = mass
+    row[L.N_CDS] = cds
+    row[L.N_ADDVOL] = addvol
+    row[L.N_FIXED] = 1.0 if fixed else 0.0
+    return row
+
+
+def _body_row(body: PointMass | Balloon | Parachute | Anchor) -> list[float]:
+    if isinstance(body, PointMass):
+        return _node_row(body.mass, body.drag_area)
+    if isinstance(body, Parachute):
+        area = math.pi * body.radius**2
+        addvol = body.added_mass_coefficient * 4.0 / 3.0 * math.pi * body.radius**3
+        return _node_row(body.mass, body.drag_coefficient * area, addvol)
+    if isinstance(body, Anchor):
+        return _node_row(1.0, fixed=True)
+    return _node_row(0.0)  # a balloon's masses live in bal_f
+
+
+def _segment_damping(tether: Tether, l0: float) -> float:
+    if tether.damping is not None:
+        return tether.damping
+    return damping_from_ratio(tether.damping_ratio, tether.axial_stiffness, l0, tether.linear_density * l0)
+
+
+def build_model(scenario: Scenario) -> Model:
+    """Lay out nodes, links and balloons of `scenario` and tabulate its environment."""
+    items = scenario.train
+    node_rows: list[list[float]] = []
+    node_names: list[str] = []
+    item_nodes: dict[str, list[int]] = {}
+    item_links: dict[str, list[int]] = {}
+    link_rows_i: list[list[int]] = []
+    link_rows_f: list[list[float]] = []
+    link_names: list[str] = []
+    end_mass: dict[int, float] = {}
+    for k, item in enumerate(items):
+        if isinstance(item, Tether):
+            continue
+        if k > 0:
+            tether = items[k - 1]
+            assert isinstance(tether, Tether)
+            lower = len(node_rows) - 1
+            l0 = tether.length / tether.segments
+            m_seg = tether.linear_density * l0
+            chain = [lower]
+            for s in range(1, tether.segments):
+                node_rows.append(_node_row(m_seg))
+                node_names.append(f"{tether.name}[{s}]")
+                chain.append(len(node_rows) - 1)
+            item_nodes[tether.name] = chain[1:]
+            upper = len(node_rows)
+            chain.append(upper)
+            end_mass[lower] = end_mass.get(lower, 0.0) + 0.5 * m_seg
+            end_mass[upper] = end_mass.get(upper, 0.0) + 0.5 * m_seg
+            item_links[tether.name] = []
+            for s in range(tether.segments):
+                row = [0.0] * L.L_COLS
+                row[L.L_L0] = l0
+                row[L.L_EA] = tether.axial_stiffness
+                row[L.L_DAMP] = _segment_damping(tether, l0)
+                row[L.L_CDL] = tether.drag_coefficient * tether.diameter * l0
+                row[L.L_ACTIVE] = 1.0
+                link_rows_i.append([chain[s], chain[s + 1]])
+                link_rows_f.append(row)
+                item_links[tether.name].append(len(link_names))
+                link_names.append(f"{tether.name}[{s}]")
+        node_rows.append(_body_row(item))
+        node_names.append(item.name)
+        item_nodes[item.name] = [len(node_rows) - 1]
+
+    balloons = [(k, it) for k, it in enumerate(items) if isinstance(it, Balloon)]
+    balloon_nodes = [item_nodes[b.name][0] for _, b in balloons]
+    layout = L.StateLayout.for_chain(len(node_rows), balloon_nodes)
+    node_f = np.array(node_rows, dtype=float).reshape(-1, L.N_COLS)
+    for node, m in end_mass.items():
+        if node_f[node, L.N_FIXED] == 0.0 and node not in balloon_nodes:
+            node_f[node, L.N_MASS] += m
+
+    bal_i = np.zeros((len(balloons), L.BI_COLS), dtype=np.int64)
+    bal_f = np.zeros((len(balloons), L.B_COLS))
+    infl_rows: list[tuple[float, float]] = []
+    breakpoints: set[float] = set()
+    for b, (_, bal) in enumerate(balloons):
+        node = balloon_nodes[b]
+        bal_i[b, L.BI_NODE] = node
+        bal_i[b, L.BI_PHASE] = layout.phase_index[b]
+        bal_i[b, L.BI_TAB0] = len(infl_rows)
+        bal_i[b, L.BI_TABN] = len(bal.inflation.times)
+        bal_i[b, L.BI_KIND] = (
+            L.INFLATION_RADIUS if bal.inflation.kind == "radius" else L.INFLATION_GAS_MASS
+        )
+        infl_rows.extend(zip(bal.inflation.times, bal.inflation.values, strict=True))
+        breakpoints.update(bal.inflation.times)
+        axis = np.asarray(bal.shedding_axis, dtype=float)
+        axis /= np.linalg.norm(axis)
+        bal_f[b, L.B_ENV] = bal.envelope_mass + end_mass.get(node, 0.0)
+        bal_f[b, L.B_FRAC] = bal.lift_gas_fraction
+        bal_f[b, L.B_RLIFT] = specific_gas_constant(MOLAR_MASS[bal.lift_gas])
+        bal_f[b, L.B_CD] = bal.drag_coefficient
+        bal_f[b, L.B_CS] = bal.shedding_coefficient
+        bal_f[b, L.B_SR] = bal.strouhal
+        bal_f[b, L.B_CA] = bal.added_mass_coefficient
+        bal_f[b, L.B_AX : L.B_AZ + 1] = axis
+        bal_f[b, L.B_SUPERHEAT] = bal.superheat
+
+    env = get_environment(scenario.environment)
+    table = AtmosphereTable.from_environment(env, env.h_min, env.h_max)
+    infl = np.array(infl_rows, dtype=float).reshape(-1, 2)
+    if len(infl) == 0:
+        infl = np.zeros((1, 2))
+    return Model(
+        scenario=scenario,
+        layout=layout,
+        node_f=node_f,
+        link_i=np.array(link_rows_i, dtype=np.int64).reshape(-1, L.LI_COLS),
+        link_f=np.array(link_rows_f, dtype=float).reshape(-1, L.L_COLS),
+        bal_i=bal_i,
+        bal_f=bal_f,
+        infl=infl,
+        atm=table.as_array(),
+        wind=np.zeros((1, 4)),
+        node_names=node_names,
+        link_names=link_names,
+        item_nodes=item_nodes,
+        item_links=item_links,
+        breakpoints=sorted(t for t in breakpoints if 0.0 < t < scenario.solver.t_end),
+    )
+
+
+def balloon_size(model: Model, t: float, y: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Radius [m] of every balloon at state y, time t."""
+    out = np.zeros(len(model.bal_i))
+    for b in range(len(model.bal_i)):
+        o = model.layout.node_offset[model.bal_i[b, L.BI_NODE]]
+        out[b] = balloon_properties(t, y[o + 2], y[o + 5], model.bal_i[b], model.bal_f[b], model.infl, model.atm)[0]
+    return out

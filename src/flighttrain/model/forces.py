@@ -1,0 +1,211 @@
+"""Force assembly and the right-hand side of the equations of motion (MODEL.md sec. 3-4).
+
+Generalised speeds are the node velocities in N, so the mass matrix of the projection
+method (paper Eq. 2) is diagonal: M = diag(m_i) with the balloon's inertial mass
+m_env + m_gas + m_added, and the generalised forces (paper Eq. 3) are the node forces.
+A rigid body adds its own small dense block; tether nodes stay diagonal.
+
+Everything here is compiled, reads only flat arrays laid out by `model.layout`, and
+writes only its output arguments.
+"""
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.model.balloon_state import balloon_properties
+from flighttrain.model.layout import (
+    B_AX,
+    B_AY,
+    B_AZ,
+    B_CD,
+    B_CS,
+    B_SR,
+    BI_NODE,
+    BI_PHASE,
+    L_ACTIVE,
+    L_CDL,
+    L_DAMP,
+    L_EA,
+    L_L0,
+    LI_LOWER,
+    LI_UPPER,
+    N_ADDVOL,
+    N_CDS,
+    N_FIXED,
+    N_MASS,
+)
+from flighttrain.model.lookup import atmosphere, wind
+from flighttrain.physics._jit import jit
+from flighttrain.physics.aero import cylinder_normal_drag, quadratic_drag
+from flighttrain.physics.balloon import buoyancy, shedding_force_magnitude, shedding_frequency
+from flighttrain.physics.tether import tension, tension_raw
+
+
+@jit
+def link_geometry(
+    y: NDArray[np.float64], node_off: NDArray[np.int64], lo: int, hi: int
+) -> tuple[float, float, float, float, float]:
+    """(e_x, e_y, e_z, length, length rate) of the segment from node lo up to node hi."""
+    a = node_off[lo]
+    b = node_off[hi]
+    dx = y[b] - y[a]
+    dy = y[b + 1] - y[a + 1]
+    dz = y[b + 2] - y[a + 2]
+    length = math.sqrt(dx * dx + dy * dy + dz * dz)
+    ex = dx / length
+    ey = dy / length
+    ez = dz / length
+    rate = ex * (y[b + 3] - y[a + 3]) + ey * (y[b + 4] - y[a + 4]) + ez * (y[b + 5] - y[a + 5])
+    return ex, ey, ez, length, rate
+
+
+@jit
+def link_tension_raw(
+    y: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    j: int,
+) -> float:
+    """Signed K eps + C eps_dot of link j [N] (for events: positive = loaded)."""
+    _, _, _, length, rate = link_geometry(y, node_off, link_i[j, LI_LOWER], link_i[j, LI_UPPER])
+    return tension_raw(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
+
+
+@jit
+def assemble(
+    t: float,
+    y: NDArray[np.float64],
+    node_f: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    bal_i: NDArray[np.int64],
+    bal_f: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    force: NDArray[np.float64],
+    mass: NDArray[np.float64],
+    phase_rate: NDArray[np.float64],
+) -> None:
+    """Fill force (n_nodes, 3) [N], inertial mass (n_nodes,) [kg] and phase rates [rad/s]."""
+    n_nodes = node_f.shape[0]
+    ux, uy, uz = wind(wind_tab, t)
+    # point masses: gravity (paper Eq. 3, W_i), quadratic drag, optional apparent mass
+    for i in range(n_nodes):
+        o = node_off[i]
+        _, _, rho, _, _, dlnr, g = atmosphere(atm, y[o + 2])
+        m = node_f[i, N_MASS]
+        vx = y[o + 3] - ux
+        vy = y[o + 4] - uy
+        vz = y[o + 5] - uz
+        fx, fy, fz = quadratic_drag(rho, vx, vy, vz, node_f[i, N_CDS])
+        m_add = rho * node_f[i, N_ADDVOL]
+        m_add_rate = m_add * dlnr * y[o + 5]
+        force[i, 0] = fx - m_add_rate * vx
+        force[i, 1] = fy - m_add_rate * vy
+        force[i, 2] = fz - m_add_rate * vz - m * g
+        mass[i] = m + m_add
+    # balloons: buoyancy, gas weight, drag, vortex shedding, added-mass rate (Sec. II.A)
+    for b in range(bal_i.shape[0]):
+        i = bal_i[b, BI_NODE]
+        o = node_off[i]
+        radius, volume, _, m_in, m_grav, m_add, m_add_rate, rho = balloon_properties(
+            t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
+        )
+        _, _, _, _, _, _, g = atmosphere(atm, y[o + 2])
+        vx = y[o + 3] - ux
+        vy = y[o + 4] - uy
+        vz = y[o + 5] - uz
+        area = math.pi * radius * radius
+        fx, fy, fz = quadratic_drag(rho, vx, vy, vz, bal_f[b, B_CD] * area)
+        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+        sx = sy = sz = 0.0
+        if speed > 0.0:
+            # axis component normal to the relative flow (MODEL.md sec. 4)
+            wx, wy, wz = vx / speed, vy / speed, vz / speed
+            along = bal_f[b, B_AX] * wx + bal_f[b, B_AY] * wy + bal_f[b, B_AZ] * wz
+            nx = bal_f[b, B_AX] - along * wx
+            ny = bal_f[b, B_AY] - along * wy
+            nz = bal_f[b, B_AZ] - along * wz
+            nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if nn > 1e-9:
+                f = shedding_force_magnitude(rho, speed, bal_f[b, B_CS], area, y[bal_i[b, BI_PHASE]])
+                sx, sy, sz = f * nx / nn, f * ny / nn, f * nz / nn
+        phase_rate[b] = 2.0 * math.pi * shedding_frequency(speed, 2.0 * radius, bal_f[b, B_SR])
+        force[i, 0] += fx + sx - m_add_rate * vx
+        force[i, 1] += fy + sy - m_add_rate * vy
+        force[i, 2] += fz + sz - m_add_rate * vz + buoyancy(rho, volume, g) - m_grav * g
+        mass[i] += m_in
+    # links: unilateral viscoelastic tension (paper after Eq. 3) and cross-flow drag
+    for j in range(link_i.shape[0]):
+        if link_f[j, L_ACTIVE] == 0.0:
+            continue
+        lo = link_i[j, LI_LOWER]
+        hi = link_i[j, LI_UPPER]
+        ex, ey, ez, length, rate = link_geometry(y, node_off, lo, hi)
+        ten = tension(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
+        force[lo, 0] += ten * ex
+        force[lo, 1] += ten * ey
+        force[lo, 2] += ten * ez
+        force[hi, 0] -= ten * ex
+        force[hi, 1] -= ten * ey
+        force[hi, 2] -= ten * ez
+        if link_f[j, L_CDL] > 0.0:
+            a = node_off[lo]
+            c = node_off[hi]
+            _, _, rho, _, _, _, _ = atmosphere(atm, 0.5 * (y[a + 2] + y[c + 2]))
+            dx, dy, dz = cylinder_normal_drag(
+                rho,
+                0.5 * (y[a + 3] + y[c + 3]) - ux,
+                0.5 * (y[a + 4] + y[c + 4]) - uy,
+                0.5 * (y[a + 5] + y[c + 5]) - uz,
+                ex,
+                ey,
+                ez,
+                link_f[j, L_CDL],
+            )
+            for node in (lo, hi):
+                force[node, 0] += 0.5 * dx
+                force[node, 1] += 0.5 * dy
+                force[node, 2] += 0.5 * dz
+
+
+@jit
+def rhs(
+    t: float,
+    y: NDArray[np.float64],
+    ydot: NDArray[np.float64],
+    node_f: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    bal_i: NDArray[np.int64],
+    bal_f: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    work: NDArray[np.float64],
+) -> None:
+    """dy/dt of the whole train into ydot. `work` is scratch of shape (n_nodes + n_balloons, 4)."""
+    n_nodes = node_f.shape[0]
+    force = work[:n_nodes, :3]
+    mass = work[:n_nodes, 3]
+    phase_rate = work[n_nodes:, 0]
+    assemble(
+        t, y, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm, wind_tab,
+        force, mass, phase_rate,
+    )  # fmt: skip
+    for i in range(n_nodes):
+        o = node_off[i]
+        for k in range(3):
+            ydot[o + k] = y[o + 3 + k]
+            if node_f[i, N_FIXED] != 0.0:
+                ydot[o + 3 + k] = 0.0
+            else:
+                ydot[o + 3 + k] = force[i, k] / mass[i]
+    for b in range(bal_i.shape[0]):
+        ydot[bal_i[b, BI_PHASE]] = phase_rate[b]

@@ -1,0 +1,127 @@
+"""Analytic Jacobian d(dy/dt)/dy of the right-hand side in `model.forces`.
+
+Exact for the tether tension (the stiff part) and for quadratic drag in velocity; the
+slow dependences (density on altitude, added-mass rate, tether cross-flow drag, the
+shedding force) are left out. The integrator uses the Jacobian only inside its Newton
+iteration, so leaving them out costs at most an extra iteration, never accuracy;
+tests/model/test_jacobian.py checks the tether blocks against finite differences.
+"""
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.model.balloon_state import balloon_properties
+from flighttrain.model.forces import link_geometry
+from flighttrain.model.layout import (
+    B_CD,
+    BI_NODE,
+    L_ACTIVE,
+    L_DAMP,
+    L_EA,
+    L_L0,
+    LI_LOWER,
+    LI_UPPER,
+    N_ADDVOL,
+    N_CDS,
+    N_FIXED,
+    N_MASS,
+)
+from flighttrain.model.lookup import atmosphere, wind
+from flighttrain.physics._jit import jit
+from flighttrain.physics.tether import tension_raw
+
+
+@jit
+def _drag_block(
+    jac: NDArray[np.float64], o: int, k: float, vx: float, vy: float, vz: float
+) -> None:
+    """Add d(-k |v| v)/dv = -k (|v| I + v v^T / |v|) to the velocity rows/cols at o+3."""
+    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+    if speed == 0.0:
+        return
+    v = (vx, vy, vz)
+    for r in range(3):
+        for c in range(3):
+            d = v[r] * v[c] / speed
+            if r == c:
+                d += speed
+            jac[o + 3 + r, o + 3 + c] -= k * d
+
+
+@jit
+def jacobian(
+    t: float,
+    y: NDArray[np.float64],
+    jac: NDArray[np.float64],
+    node_f: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    bal_i: NDArray[np.int64],
+    bal_f: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    work: NDArray[np.float64],
+) -> None:
+    """Fill the dense (n, n) array jac (only the band is read by a band solver)."""
+    jac[:, :] = 0.0
+    n_nodes = node_f.shape[0]
+    inv_mass = work[:n_nodes, 3]
+    ux, uy, uz = wind(wind_tab, t)
+    for i in range(n_nodes):
+        o = node_off[i]
+        _, _, rho, _, _, _, _ = atmosphere(atm, y[o + 2])
+        inv_mass[i] = node_f[i, N_MASS] + rho * node_f[i, N_ADDVOL]
+    for b in range(bal_i.shape[0]):
+        i = bal_i[b, BI_NODE]
+        o = node_off[i]
+        radius, _, _, m_in, _, _, _, rho = balloon_properties(
+            t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
+        )
+        inv_mass[i] += m_in
+        k = 0.5 * rho * bal_f[b, B_CD] * math.pi * radius * radius / inv_mass[i]
+        _drag_block(jac, o, k, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz)
+    for i in range(n_nodes):
+        o = node_off[i]
+        inv_mass[i] = 0.0 if node_f[i, N_FIXED] != 0.0 else 1.0 / inv_mass[i]
+        for k in range(3):
+            jac[o + k, o + 3 + k] = 1.0
+        if node_f[i, N_CDS] > 0.0 and inv_mass[i] > 0.0:
+            _, _, rho, _, _, _, _ = atmosphere(atm, y[o + 2])
+            kd = 0.5 * rho * node_f[i, N_CDS] * inv_mass[i]
+            _drag_block(jac, o, kd, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz)
+    for j in range(link_i.shape[0]):
+        if link_f[j, L_ACTIVE] == 0.0:
+            continue
+        lo = link_i[j, LI_LOWER]
+        hi = link_i[j, LI_UPPER]
+        ex, ey, ez, length, rate = link_geometry(y, node_off, lo, hi)
+        l0 = link_f[j, L_L0]
+        ea = link_f[j, L_EA]
+        damp = link_f[j, L_DAMP]
+        ten = tension_raw(length, rate, l0, ea, damp)
+        if ten <= 0.0:
+            continue
+        a = node_off[lo]
+        c = node_off[hi]
+        e = (ex, ey, ez)
+        dv = (y[c + 3] - y[a + 3], y[c + 4] - y[a + 4], y[c + 5] - y[a + 5])
+        # force on the lower node F = T e with d = x_hi - x_lo:
+        # dF/dd = e (EA/l0 e + C/l0 (dv - (e.dv) e)/l)^T + T (I - e e^T)/l ; dF/d(dv) = C/l0 e e^T
+        for r in range(3):
+            for s in range(3):
+                grad_t = ea / l0 * e[s] + damp / l0 * (dv[s] - rate * e[s]) / length
+                kx = e[r] * grad_t + ten * ((1.0 if r == s else 0.0) - e[r] * e[s]) / length
+                kv = damp / l0 * e[r] * e[s]
+                # rows: lower node gets +F, upper node -F; columns: d = x_hi - x_lo
+                jac[a + 3 + r, c + s] += kx * inv_mass[lo]
+                jac[a + 3 + r, a + s] -= kx * inv_mass[lo]
+                jac[a + 3 + r, c + 3 + s] += kv * inv_mass[lo]
+                jac[a + 3 + r, a + 3 + s] -= kv * inv_mass[lo]
+                jac[c + 3 + r, c + s] -= kx * inv_mass[hi]
+                jac[c + 3 + r, a + s] += kx * inv_mass[hi]
+                jac[c + 3 + r, c + 3 + s] -= kv * inv_mass[hi]
+                jac[c + 3 + r, a + 3 + s] += kv * inv_mass[hi]

@@ -1,0 +1,104 @@
+"""The one place that says where everything sits in the flat arrays of the numeric core.
+
+State vector y: for each node, bottom to top, [x, y, z, vx, vy, vz] (inertial frame N,
+n3 up); a balloon node is followed by its vortex-shedding phase [rad]. Keeping each
+body's states next to its neighbours' keeps the Jacobian banded.
+
+Parameter tables (float64 unless said), one row per node / link / balloon; the column
+numbers below are the only way code reads them.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+# node_f columns
+N_MASS = 0  #: physical mass, incl. lumped tether halves [kg]
+N_CDS = 1  #: drag area C_D S [m^2]
+N_ADDVOL = 2  #: added-mass volume k_a V, added mass = rho * this [m^3]
+N_FIXED = 3  #: 1.0: prescribed constant velocity (anchor), 0.0: free
+N_COLS = 4
+
+# link_i columns (int64)
+LI_LOWER = 0  #: node index of the lower end
+LI_UPPER = 1  #: node index of the upper end
+LI_COLS = 2
+
+# link_f columns
+L_L0 = 0  #: unstretched length [m]
+L_EA = 1  #: axial stiffness EA [N]
+L_DAMP = 2  #: strain-rate damping C [N s]
+L_CDL = 3  #: cross-flow drag C_D d l0 [m^2]
+L_ACTIVE = 4  #: 1.0 connected, 0.0 cut
+L_COLS = 5
+
+# bal_i columns (int64)
+BI_NODE = 0  #: node index of the balloon
+BI_PHASE = 1  #: state index of the shedding phase
+BI_TAB0 = 2  #: first row of its inflation table
+BI_TABN = 3  #: number of rows
+BI_KIND = 4  #: 0 radius table, 1 lift-gas mass table
+BI_COLS = 5
+
+INFLATION_RADIUS = 0
+INFLATION_GAS_MASS = 1
+
+# bal_f columns
+B_ENV = 0  #: envelope mass, incl. lumped tether halves [kg]
+B_FRAC = 1  #: lift-gas volume fraction a [-]
+B_RLIFT = 2  #: lift-gas specific gas constant [J/(kg K)]
+B_CD = 3  #: drag coefficient C_Db
+B_CS = 4  #: shedding coefficient C_s
+B_SR = 5  #: Strouhal number
+B_CA = 6  #: added-mass coefficient
+B_AX = 7  #: shedding axis x (unit vector)
+B_AY = 8
+B_AZ = 9
+B_SUPERHEAT = 10  #: [K]
+B_COLS = 11
+
+# atmosphere header (see environment.base.AtmosphereTable.as_array)
+A_H0 = 0
+A_DH = 1
+A_N = 2
+A_RAMB = 3
+A_G0 = 4
+A_RADIUS = 5
+A_DATA = 6
+A_T = 0  #: temperature column in the data block
+A_LNP = 1
+A_LNRHO = 2
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """Offsets of every node's and balloon's states in y."""
+
+    node_offset: NDArray[np.int64]  #: index of x of node i
+    phase_index: NDArray[np.int64]  #: index of the shedding phase of balloon b
+    size: int
+
+    @classmethod
+    def for_chain(cls, n_nodes: int, balloon_nodes: list[int]) -> "StateLayout":
+        """Lay out `n_nodes` nodes in order; each balloon node carries one extra state."""
+        offsets = np.zeros(n_nodes, dtype=np.int64)
+        phase = np.zeros(len(balloon_nodes), dtype=np.int64)
+        k = 0
+        for i in range(n_nodes):
+            offsets[i] = k
+            k += 6
+            if i in balloon_nodes:
+                phase[balloon_nodes.index(i)] = k
+                k += 1
+        return cls(node_offset=offsets, phase_index=phase, size=k)
+
+    def positions(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Node positions from states: y of shape (..., size) -> (..., n_nodes, 3)."""
+        idx = self.node_offset[:, None] + np.arange(3)[None, :]
+        return y[..., idx]
+
+    def velocities(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Node velocities from states: (..., size) -> (..., n_nodes, 3)."""
+        idx = self.node_offset[:, None] + 3 + np.arange(3)[None, :]
+        return y[..., idx]

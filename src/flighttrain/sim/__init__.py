@@ -1,0 +1,1 @@
+"""Integration: the integrator wrapper, events, and the driver that composes them."""

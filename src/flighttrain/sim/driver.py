@@ -1,0 +1,215 @@
+"""The driver: integrates a compiled model through its events and breakpoints.
+
+It composes the integrator wrapper (`sim.integrator`), the event table (`sim.events`)
+and a fixed output grid. The right-hand side never sees any of this: a cut link is a
+changed `link_f` argument for the next segment, never a flag inside the model.
+"""
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.model import layout as L
+from flighttrain.model.build import Model
+from flighttrain.model.forces import rhs
+from flighttrain.model.initial import initial_state
+from flighttrain.model.jacobian import jacobian
+from flighttrain.sim import events as ev
+from flighttrain.sim.integrator import Counters, Segment, Tolerances
+
+
+@dataclass
+class EventRecord:
+    """An event that happened: when, what, and why."""
+
+    time: float
+    name: str
+    reason: str
+
+
+@dataclass
+class Run:
+    """Everything the driver computed: samples, events, work, and how it ended."""
+
+    t: NDArray[np.float64]
+    y: NDArray[np.float64]  #: (n_samples, n_states)
+    link_active: NDArray[np.bool_]  #: (n_samples, n_links)
+    events: list[EventRecord] = field(default_factory=list)
+    counters: Counters = field(default_factory=Counters)
+    complete: bool = True
+    message: str = "reached t_end"
+    wall_time: float = 0.0
+
+
+def bandwidth(model: Model) -> tuple[int, int]:
+    """Lower and upper bandwidth of the Jacobian from the link topology."""
+    off = model.layout.node_offset
+    width = 6
+    for lo, hi in model.link_i:
+        width = max(width, abs(int(off[hi]) - int(off[lo])) + 5)
+    return width, width
+
+
+def tolerances(model: Model) -> Tolerances:
+    """Per-state absolute tolerances from the scenario (positions, velocities, phase)."""
+    s = model.scenario.solver
+    atol = np.empty(model.layout.size)
+    for o in model.layout.node_offset:
+        atol[o : o + 3] = s.atol_position
+        atol[o + 3 : o + 6] = s.atol_velocity
+    atol[model.layout.phase_index] = 1e-3  # a shedding phase error of 1 mrad is invisible
+    return Tolerances(rtol=s.rtol, atol=atol, max_step=s.max_step, max_steps=s.max_steps)
+
+
+@dataclass
+class _Release:
+    """Phase of the balloon-parachute cut rule (MODEL.md sec. 7)."""
+
+    link: int  #: index of the link that is cut
+    balloon: int
+    parachute: int
+    on_altitude: bool
+    on_slack: bool
+    arm_tension: float
+    armed: bool = False
+    cut: bool = False
+
+
+def _release(model: Model) -> _Release | None:
+    r = model.scenario.release
+    if r is None:
+        return None
+    return _Release(
+        link=model.item_links[r.link][0],
+        balloon=model.node_index(r.balloon),
+        parachute=model.node_index(r.parachute),
+        on_altitude=r.on_altitude,
+        on_slack=r.on_slack,
+        arm_tension=r.arm_tension,
+    )
+
+
+def _watched(model: Model, rel: _Release | None) -> list[ev.Event]:
+    out = [
+        ev.Event("ground_contact", ev.ALTITUDE, a=0, value=model.scenario.ground_altitude, direction=-1)
+    ]
+    if rel is None or rel.cut:
+        return out
+    if rel.on_altitude:
+        out.append(
+            ev.Event("release_altitude", ev.ALTITUDE_DIFFERENCE, a=rel.parachute, b=rel.balloon, direction=-1)
+        )
+    if rel.on_slack and not rel.armed:
+        out.append(ev.Event("release_armed", ev.LINK_TENSION, a=rel.link, value=rel.arm_tension, direction=1))
+    if rel.on_slack and rel.armed:
+        out.append(ev.Event("release_slack", ev.LINK_TENSION, a=rel.link, value=0.0, direction=-1))
+    return out
+
+
+_REASONS = {
+    "ground_contact": "lowest body reached the ground altitude",
+    "release_altitude": "balloon altitude reached the parachute's; link cut",
+    "release_armed": "release link loaded: slack test armed",
+    "release_slack": "release link tension turned negative after loading; link cut",
+}
+
+
+def _closures(model: Model, link_f: NDArray[np.float64], watched: list[ev.Event]):  # type: ignore[no-untyped-def]
+    a = model.args(link_f)
+    nf, no, li, lf, bi, bf, inf, atm, wnd, wk = a
+    ints, vals = ev.event_table(watched)
+
+    def fun(t: float, y: NDArray[np.float64], yp: NDArray[np.float64]) -> None:
+        rhs(t, y, yp, nf, no, li, lf, bi, bf, inf, atm, wnd, wk)
+
+    def jac(t: float, y: NDArray[np.float64], yp: NDArray[np.float64], jj: NDArray[np.float64]) -> None:
+        jacobian(t, y, jj, nf, no, li, lf, bi, bf, inf, atm, wnd, wk)
+
+    def events(t: float, y: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+        ev.event_values(y, out, ints, vals, no, li, lf)
+
+    return fun, jac, events
+
+
+def integrate(
+    model: Model,
+    progress: Callable[[float], None] | None = None,
+) -> Run:
+    """Integrate `model` from its initial state to t_end, through its events.
+
+    Returns what was computed even if the integration fails part-way; `complete` and
+    `message` say how it ended.
+    """
+    solver = model.scenario.solver
+    t_end = solver.t_end
+    n_out = int(np.floor(t_end * solver.output_rate + 1e-9)) + 1
+    t_grid = np.arange(n_out) / solver.output_rate
+    y = initial_state(model)
+    link_f = model.link_f.copy()
+    rel = _release(model)
+    tol = tolerances(model)
+    bands = bandwidth(model)
+    h_lo = model.atm[L.A_H0]
+    h_hi = h_lo + model.atm[L.A_DH] * (model.atm[L.A_N] - 1)
+
+    ts: list[float] = [0.0]
+    ys: list[NDArray[np.float64]] = [y.copy()]
+    actives: list[NDArray[np.bool_]] = [link_f[:, L.L_ACTIVE] != 0.0]
+    run = Run(t=np.zeros(0), y=np.zeros((0, len(y))), link_active=np.zeros((0, 0), dtype=bool))
+    t = 0.0
+    k_out = 1
+    stops = [*model.breakpoints, t_end]
+    running = True
+    while running and t < t_end:
+        watched = _watched(model, rel)
+        fun, jac, events = _closures(model, link_f, watched)
+        seg = Segment(fun, jac, t, y, tol, bands, events, [e.direction for e in watched], run.counters)
+        t_stop = next(s for s in stops if s > t)
+        while True:
+            target = min(t_grid[k_out], t_stop) if k_out < n_out else t_stop
+            step = seg.advance(target, t_stop)
+            if not step.ok:
+                run.complete, run.message = False, f"integration failed at t = {step.t:.6g} s: {step.message}"
+                running = False
+                break
+            t, y = step.t, step.y
+            if not np.all(np.isfinite(y)):
+                run.complete, run.message = False, f"state became non-finite at t = {t:.6g} s"
+                running = False
+                break
+            z = y[model.layout.node_offset + 2]
+            if z.min() < h_lo or z.max() > h_hi:
+                run.complete = False
+                run.message = f"altitude left the atmosphere table [{h_lo:g}, {h_hi:g}] m at t = {t:.6g} s"
+                running = False
+                break
+            if k_out < n_out and t >= t_grid[k_out] - 1e-12 and step.event is None:
+                ts.append(t)
+                ys.append(y.copy())
+                actives.append(link_f[:, L.L_ACTIVE] != 0.0)
+                k_out += 1
+                if progress is not None:
+                    progress(t)
+            if step.event is not None:
+                name = watched[step.event].name
+                run.events.append(EventRecord(t, name, _REASONS[name]))
+                if name == "ground_contact":
+                    run.message = f"ground contact at t = {t:.6g} s"
+                    running = False
+                elif name == "release_armed":
+                    assert rel is not None
+                    rel.armed = True
+                else:
+                    assert rel is not None
+                    rel.cut = True
+                    link_f = link_f.copy()
+                    link_f[rel.link, L.L_ACTIVE] = 0.0
+                break
+            if t >= t_stop:
+                break
+    run.t = np.array(ts)
+    run.y = np.array(ys)
+    run.link_active = np.array(actives)
+    return run

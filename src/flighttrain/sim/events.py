@@ -1,0 +1,60 @@
+"""Event functions located by the integrator's root finder (MODEL.md sec. 7).
+
+An event is a row of a small table (kind, a, b, value, direction); `event_values` is
+compiled and fills g_k(t, y) for all rows. The driver decides what each event does.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.model.forces import link_tension_raw
+from flighttrain.physics._jit import jit
+
+#: g = z[a] - z[b]: node a comes down to (or b up to) the same altitude
+ALTITUDE_DIFFERENCE = 0
+#: g = signed tension of link a minus value [N]
+LINK_TENSION = 1
+#: g = z[a] - value [m]
+ALTITUDE = 2
+
+
+@dataclass(frozen=True)
+class Event:
+    """One watched condition; `name` is what the results call it."""
+
+    name: str
+    kind: int
+    a: int
+    b: int = 0
+    value: float = 0.0
+    direction: int = 0  #: -1 falling through zero, +1 rising, 0 either
+
+
+def event_table(events: list[Event]) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Integer rows (kind, a, b) and values for `event_values`."""
+    ints = np.array([[e.kind, e.a, e.b] for e in events], dtype=np.int64).reshape(-1, 3)
+    vals = np.array([e.value for e in events], dtype=float)
+    return ints, vals
+
+
+@jit
+def event_values(
+    y: NDArray[np.float64],
+    out: NDArray[np.float64],
+    ints: NDArray[np.int64],
+    vals: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+) -> None:
+    """Fill out[k] = g_k(y) for every event row."""
+    for k in range(ints.shape[0]):
+        kind = ints[k, 0]
+        if kind == ALTITUDE_DIFFERENCE:
+            out[k] = y[node_off[ints[k, 1]] + 2] - y[node_off[ints[k, 2]] + 2]
+        elif kind == LINK_TENSION:
+            out[k] = link_tension_raw(y, node_off, link_i, link_f, ints[k, 1]) - vals[k]
+        else:
+            out[k] = y[node_off[ints[k, 1]] + 2] - vals[k]
