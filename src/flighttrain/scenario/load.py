@@ -30,12 +30,15 @@ def preset_text(name: str) -> str:
     return resources.files(_PRESETS).joinpath(f"{name}.toml").read_text()
 
 
+_TAGS = {"point_mass", "balloon", "parachute", "anchor", "tether"}
+
+
 def _location(loc: tuple[int | str, ...]) -> str:
     out = ""
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
-        elif part in {"point_mass", "balloon", "parachute", "anchor", "tether"}:
+        elif part in _TAGS or part.startswith("tagged-union["):
             continue  # discriminated-union tags pydantic inserts in the path
         else:
             out += f".{part}" if out else str(part)
@@ -50,6 +53,9 @@ def _one_line(err: ValidationError) -> str:
         return f"{where}: missing required field"
     if e["type"] == "extra_forbidden":
         return f"{where}: unknown field (value {e['input']!r})"
+    if isinstance(e.get("input"), dict | list):
+        # a check across fields: its message names the field and value itself
+        return msg if " = " in msg or msg.startswith(("train", "release")) else f"{where}: {msg}"
     return f"{where} = {e.get('input')!r}: {msg}"
 
 

@@ -117,8 +117,9 @@ class Tether(_Strict):
     drag_coefficient: NonNegative = 1.2  #: cylinder C_D (MODEL.md sec. 4)
 
 
-Body = Annotated[PointMass | Balloon | Parachute | Anchor, Field(discriminator="type")]
-Link = Annotated[Tether, Field(discriminator="type")]
+TrainItem = Annotated[
+    PointMass | Balloon | Parachute | Anchor | Tether, Field(discriminator="type")
+]
 
 
 class Initial(_Strict):
@@ -159,7 +160,7 @@ class Scenario(_Strict):
     name: str
     description: str = ""
     environment: Literal["earth"] = "earth"
-    train: list[Body | Link]
+    train: list[TrainItem]
     initial: Initial
     release: Release | None = None
     solver: Solver
@@ -169,19 +170,23 @@ class Scenario(_Strict):
     def _chain(self) -> "Scenario":
         items = self.train
         if len(items) < 1 or len(items) % 2 == 0:
-            raise ValueError("train must alternate body, link, body, ... from the bottom up")
+            raise ValueError(
+                f"train: has {len(items)} items; it must alternate body, link, ..., body"
+            )
         for i, item in enumerate(items):
             is_link = isinstance(item, Tether)
             if is_link != (i % 2 == 1):
                 want = "a link" if i % 2 else "a body"
-                raise ValueError(f"train[{i}] ({item.type}) must be {want}")
+                raise ValueError(f"train[{i}].type = {item.type!r}: must be {want}")
         names = [it.name for it in items]
         dup = {n for n in names if names.count(n) > 1}
         if dup:
-            raise ValueError(f"names in train must be unique, repeated: {sorted(dup)}")
+            raise ValueError(f"train: names must be unique, repeated: {sorted(dup)}")
         if self.release is not None:
             for field in ("link", "balloon", "parachute"):
                 value = getattr(self.release, field)
                 if value not in names:
-                    raise ValueError(f"release.{field} = {value!r} names no item of train")
+                    raise ValueError(f"release.{field} = {value!r}: names no item of train")
+        if sum(isinstance(it, Balloon) for it in items) > 1:
+            raise ValueError("train: at most one balloon is supported")
         return self

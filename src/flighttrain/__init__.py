@@ -1,0 +1,8 @@
+"""flighttrain: multibody dynamics of planetary parachute-balloon flight trains."""
+
+__version__ = "0.1.0"
+
+from flighttrain.api import simulate  # noqa: E402
+from flighttrain.scenario.load import load_scenario  # noqa: E402
+
+__all__ = ["__version__", "load_scenario", "simulate"]

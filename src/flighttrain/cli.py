@@ -1,0 +1,161 @@
+"""The command line: thin; everything it does is a call into the package.
+
+Exit codes: 0 success, 1 the run ended incomplete (results kept), 2 bad input.
+"""
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import xarray as xr
+
+from flighttrain import __version__
+from flighttrain.api import simulate
+from flighttrain.results.io import OutputExistsError, prepare_output_dir, write_netcdf
+from flighttrain.results.summary import format_summary, summarize
+from flighttrain.scenario.load import (
+    ScenarioError,
+    list_presets,
+    load_scenario,
+    preset_text,
+)
+
+
+class _Progress:
+    """A progress bar that appears only once a run has taken more than `delay` seconds."""
+
+    def __init__(self, t_end: float, enabled: bool, delay: float = 2.0) -> None:
+        self.t_end = t_end
+        self.enabled = enabled
+        self.delay = delay
+        self.start = time.perf_counter()
+        self.bar = None
+        self.task = None
+
+    def __call__(self, t: float) -> None:
+        if not self.enabled:
+            return
+        if self.bar is None:
+            if time.perf_counter() - self.start < self.delay:
+                return
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.bar = Progress(
+                TextColumn("simulating"),
+                BarColumn(),
+                TextColumn("{task.completed:.1f}/{task.total:.0f} s"),
+                TimeRemainingColumn(),
+                transient=True,
+            )
+            self.bar.start()
+            self.task = self.bar.add_task("run", total=self.t_end)
+        self.bar.update(self.task, completed=t)  # type: ignore[arg-type]
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    scenario = load_scenario(args.scenario)
+    out = prepare_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
+    progress = _Progress(scenario.solver.t_end, enabled=not args.quiet and sys.stderr.isatty())
+    try:
+        ds = simulate(scenario, progress=progress)
+    finally:
+        progress.close()
+    write_netcdf(ds, out / "result.nc")
+    (out / "scenario.toml").write_text(str(ds.attrs["scenario_toml"]))
+    if not args.no_plots:
+        from flighttrain.plots import descent
+
+        descent.time_histories(ds, out / "time_histories.png")
+        descent.snapshots(ds, out / "snapshots.png")
+    if not args.quiet:
+        print(format_summary(summarize(ds)))
+        print(f"results in {out}/")
+    if ds.attrs["status"] != "complete":
+        print(f"flighttrain: run incomplete: {ds.attrs['message']}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_preset(args: argparse.Namespace) -> int:
+    if args.action == "list":
+        for name in list_presets():
+            print(name)
+        return 0
+    if args.name is None:
+        raise ScenarioError("preset show: needs a preset NAME")
+    print(preset_text(args.name), end="")
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    sc = load_scenario(args.scenario)
+    print(f"{args.scenario}: valid scenario {sc.name!r}")
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from flighttrain.plots import descent
+
+    runs = {}
+    for d in args.runs:
+        path = Path(d) / "result.nc"
+        if not path.is_file():
+            raise ScenarioError(f"compare: {str(path)!r} does not exist")
+        runs[Path(d).name] = xr.load_dataset(path)
+    out = prepare_output_dir(Path(args.output), args.overwrite)
+    descent.compare(runs, out / "compare.png")
+    for name, ds in runs.items():
+        s = summarize(ds)
+        print(f"{name:<24} max swing {s.max_swing_deg:7.2f} deg, residual {s.residual_swing_deg:7.2f} deg")
+    print(f"figure in {out}/compare.png")
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="flighttrain", description=__doc__)
+    p.add_argument("--version", action="version", version=f"flighttrain {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a scenario file or preset")
+    r.add_argument("scenario", help="scenario TOML file or preset name")
+    r.add_argument("-o", "--output", help="output directory (default out/NAME)")
+    r.add_argument("--no-plots", action="store_true", help="skip the figures")
+    r.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    r.add_argument("--overwrite", action="store_true", help="replace an existing output directory's files")
+    r.set_defaults(func=_cmd_run)
+    pr = sub.add_parser("preset", help="list presets or print one as TOML")
+    pr.add_argument("action", choices=["list", "show"])
+    pr.add_argument("name", nargs="?")
+    pr.set_defaults(func=_cmd_preset)
+    v = sub.add_parser("validate", help="check a scenario file")
+    v.add_argument("scenario")
+    v.set_defaults(func=_cmd_validate)
+    c = sub.add_parser("compare", help="plot several run directories together")
+    c.add_argument("runs", nargs="+")
+    c.add_argument("-o", "--output", required=True)
+    c.add_argument("--overwrite", action="store_true")
+    c.set_defaults(func=_cmd_compare)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the `flighttrain` command."""
+    args = _parser().parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        return func(args)
+    except (ScenarioError, OutputExistsError) as err:
+        print(f"flighttrain: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("flighttrain: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

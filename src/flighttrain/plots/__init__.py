@@ -1,0 +1,1 @@
+"""Figures from results datasets (matplotlib, PNG); one module per study."""

@@ -1,0 +1,1 @@
+"""Results: diagnostics computed from saved states, the xarray dataset, NetCDF I/O."""

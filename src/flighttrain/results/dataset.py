@@ -1,0 +1,74 @@
+"""The results dataset: the public names users' scripts read (see docs/results.md)."""
+
+import numpy as np
+import xarray as xr
+
+from flighttrain import __version__
+from flighttrain.model.build import Model
+from flighttrain.results import diagnostics as diag
+from flighttrain.scenario.load import scenario_to_toml
+from flighttrain.sim.driver import Run
+
+
+def _var(dims: tuple[str, ...], data: np.ndarray, units: str, long_name: str) -> xr.Variable:  # type: ignore[type-arg]
+    return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
+
+
+def build_dataset(model: Model, run: Run) -> xr.Dataset:
+    """Assemble the xarray Dataset of a run: states, tensions, angles, events, metadata."""
+    t, y = run.t, run.y
+    angle, planar = diag.swing_angles(model, y)
+    tensions = diag.link_tensions(model, y, run.link_active)
+    names = [e.name for e in run.events]
+    ds = xr.Dataset(
+        data_vars={
+            "node_position": _var(
+                ("time", "node", "axis"), model.layout.positions(y), "m", "node position in N (z up)"
+            ),
+            "node_velocity": _var(
+                ("time", "node", "axis"), model.layout.velocities(y), "m s-1", "node velocity in N"
+            ),
+            "balloon_radius": _var(("time",), diag.balloon_radius(model, t, y), "m", "balloon radius"),
+            "link_tension": _var(("time", "link"), tensions, "N", "tether segment tension"),
+            "link_active": _var(
+                ("time", "link"), run.link_active.astype(np.int8), "1", "1 if the link is connected"
+            ),
+            "swing_angle_deg": _var(
+                ("time",), angle, "degree", "angle of the gondola-balloon line from the vertical"
+            ),
+            "swing_angle_xz_deg": _var(
+                ("time",), planar, "degree", "signed gondola swing angle in the x-z plane"
+            ),
+            "link_lower_node": _var(
+                ("link",), model.link_i[:, 0].astype(np.int32), "1", "index of the lower end node"
+            ),
+            "link_upper_node": _var(
+                ("link",), model.link_i[:, 1].astype(np.int32), "1", "index of the upper end node"
+            ),
+            "event_time": _var(("event",), np.array([e.time for e in run.events]), "s", "event time"),
+            "event_reason": xr.Variable(
+                ("event",), np.array([e.reason for e in run.events], dtype=str), {"long_name": "why"}
+            ),
+        },
+        coords={
+            "time": _var(("time",), t, "s", "time"),
+            "node_name": _var(("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"),
+            "axis": ("axis", np.array(["x", "y", "z"])),
+            "link_name": _var(("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"),
+            "event_name": _var(("event",), np.array(names, dtype=str), "1", "event"),
+        },
+        attrs={
+            "title": f"flighttrain run of {model.scenario.name}",
+            "flighttrain_version": __version__,
+            "scenario_toml": scenario_to_toml(model.scenario),
+            "status": "complete" if run.complete else "incomplete",
+            "message": run.message,
+            "wall_time_s": run.wall_time,
+            "steps": run.counters.steps,
+            "rhs_evaluations": run.counters.rhs_evaluations,
+            "jacobian_evaluations": run.counters.jacobian_evaluations,
+            "integrator": "CVODE BDF (max order 2), band linear solver, analytic Jacobian",
+            "Conventions": "CF-1.8",
+        },
+    )
+    return ds

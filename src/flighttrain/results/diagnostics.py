@@ -1,0 +1,60 @@
+"""Quantities derived from saved states, never from flags inside the right-hand side."""
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flighttrain.model import layout as L
+from flighttrain.model.balloon_state import balloon_properties
+from flighttrain.model.build import Model
+from flighttrain.physics.tether import tension
+
+
+def link_tensions(
+    model: Model, y: NDArray[np.float64], active: NDArray[np.bool_]
+) -> NDArray[np.float64]:
+    """Tension of every link [N], shape (n_samples, n_links); zero where cut or slack."""
+    pos = model.layout.positions(y)
+    vel = model.layout.velocities(y)
+    lo = model.link_i[:, L.LI_LOWER]
+    hi = model.link_i[:, L.LI_UPPER]
+    d = pos[:, hi] - pos[:, lo]
+    length = np.linalg.norm(d, axis=-1)
+    rate = np.einsum("tlk,tlk->tl", d / length[..., None], vel[:, hi] - vel[:, lo])
+    out = np.zeros_like(length)
+    for j in range(len(lo)):
+        f = model.link_f[j]
+        for k in range(len(y)):
+            out[k, j] = tension(length[k, j], rate[k, j], f[L.L_L0], f[L.L_EA], f[L.L_DAMP])
+    return np.where(active, out, 0.0)
+
+
+def balloon_radius(model: Model, t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Radius of the (single) balloon [m] at each sample; NaN if the train has none."""
+    if len(model.bal_i) == 0:
+        return np.full(len(t), np.nan)
+    bi = model.bal_i[0]
+    o = model.layout.node_offset[bi[L.BI_NODE]]
+    return np.array(
+        [
+            balloon_properties(tk, yk[o + 2], yk[o + 5], bi, model.bal_f[0], model.infl, model.atm)[0]
+            for tk, yk in zip(t, y, strict=True)
+        ]
+    )
+
+
+def swing_angles(
+    model: Model, y: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Angle of the gondola-balloon line from the vertical [deg] (paper Sec. V.A, Fig. 7b).
+
+    The gondola is the bottom body, the balloon the first balloon (else the top body).
+    Returns (angle from the vertical, 0..180; signed angle in the x-z plane, positive
+    when the gondola is displaced toward +x below the balloon).
+    """
+    top = int(model.bal_i[0, L.BI_NODE]) if len(model.bal_i) else model.n_nodes - 1
+    pos = model.layout.positions(y)
+    d = pos[:, top] - pos[:, 0]
+    cos = d[:, 2] / np.linalg.norm(d, axis=-1)
+    angle = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    planar = np.degrees(np.arctan2(-d[:, 0], d[:, 2]))
+    return angle, planar

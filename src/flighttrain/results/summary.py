@@ -1,0 +1,66 @@
+"""The short summary of a run (what `flighttrain run` prints), computed from its dataset."""
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Headline numbers of a descent-type run."""
+
+    status: str
+    message: str
+    events: list[tuple[str, float]]
+    peak_tension: dict[str, tuple[float, float]]  #: tether -> (peak [N], time [s])
+    max_swing_deg: float
+    residual_swing_deg: float  #: max swing over the last quarter of the run
+    residual_window: tuple[float, float]
+    wall_time_s: float
+    steps: int
+
+
+def summarize(ds: xr.Dataset) -> Summary:
+    """Event times, peak tension per tether, maximum and residual swing of a run."""
+    t = ds.time.values
+    names = [str(n) for n in ds.link_name.values]
+    groups = list(dict.fromkeys(n.split("[")[0] for n in names))
+    peaks: dict[str, tuple[float, float]] = {}
+    for g in groups:
+        idx = [i for i, n in enumerate(names) if n.startswith(g + "[")]
+        ten = ds.link_tension.values[:, idx].max(axis=1)
+        k = int(np.argmax(ten))
+        peaks[g] = (float(ten[k]), float(t[k]))
+    swing = ds.swing_angle_deg.values
+    t0 = t[0] + 0.75 * (t[-1] - t[0])
+    late = t >= t0
+    events = [
+        (str(n), float(tv))
+        for n, tv in zip(ds.event_name.values, ds.event_time.values, strict=True)
+    ]
+    return Summary(
+        status=str(ds.attrs.get("status", "")),
+        message=str(ds.attrs.get("message", "")),
+        events=events,
+        peak_tension=peaks,
+        max_swing_deg=float(np.nanmax(swing)),
+        residual_swing_deg=float(np.nanmax(swing[late])),
+        residual_window=(float(t0), float(t[-1])),
+        wall_time_s=float(ds.attrs.get("wall_time_s", 0.0)),
+        steps=int(ds.attrs.get("steps", 0)),
+    )
+
+
+def format_summary(s: Summary) -> str:
+    """Plain-text lines for the terminal."""
+    lines = [f"status: {s.status} ({s.message})"]
+    for name, tv in s.events:
+        lines.append(f"event {name:<18} t = {tv:9.4f} s")
+    for g, (peak, tp) in s.peak_tension.items():
+        lines.append(f"peak tension {g:<12} {peak:12.2f} N at t = {tp:.2f} s (sampled)")
+    lines.append(f"max swing               {s.max_swing_deg:8.2f} deg")
+    lo, hi = s.residual_window
+    lines.append(f"residual swing          {s.residual_swing_deg:8.2f} deg (max over {lo:.0f}-{hi:.0f} s)")
+    lines.append(f"wall time {s.wall_time_s:.2f} s, {s.steps} steps")
+    return "\n".join(lines)
