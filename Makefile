@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/flighttrain run descent-fast -o out/descent-fast --overwrite
 	$(BIN)/flighttrain run descent-slow -o out/descent-slow --overwrite
-	$(BIN)/flighttrain compare out/descent-fast out/descent-slow -o out/compare
+	$(BIN)/flighttrain compare out/descent-fast out/descent-slow -o out/compare --overwrite
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench

@@ -2,7 +2,7 @@
 
 __version__ = "0.1.0"
 
-from flighttrain.api import simulate  # noqa: E402
-from flighttrain.scenario.load import load_scenario  # noqa: E402
+from flighttrain.api import simulate
+from flighttrain.scenario.load import load_scenario
 
 __all__ = ["__version__", "load_scenario", "simulate"]

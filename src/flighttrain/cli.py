@@ -10,6 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import xarray as xr
+from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeRemainingColumn
 
 from flighttrain import __version__
 from flighttrain.api import simulate
@@ -31,8 +32,8 @@ class _Progress:
         self.enabled = enabled
         self.delay = delay
         self.start = time.perf_counter()
-        self.bar = None
-        self.task = None
+        self.bar: Progress | None = None
+        self.task: TaskID | None = None
 
     def __call__(self, t: float) -> None:
         if not self.enabled:
@@ -40,8 +41,6 @@ class _Progress:
         if self.bar is None:
             if time.perf_counter() - self.start < self.delay:
                 return
-            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
             self.bar = Progress(
                 TextColumn("simulating"),
                 BarColumn(),
@@ -51,7 +50,8 @@ class _Progress:
             )
             self.bar.start()
             self.task = self.bar.add_task("run", total=self.t_end)
-        self.bar.update(self.task, completed=t)  # type: ignore[arg-type]
+        if self.task is not None:
+            self.bar.update(self.task, completed=t)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -112,7 +112,10 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     descent.compare(runs, out / "compare.png")
     for name, ds in runs.items():
         s = summarize(ds)
-        print(f"{name:<24} max swing {s.max_swing_deg:7.2f} deg, residual {s.residual_swing_deg:7.2f} deg")
+        print(
+            f"{name:<24} max swing {s.max_swing_deg:7.2f} deg, "
+            f"residual {s.residual_swing_deg:7.2f} deg"
+        )
     print(f"figure in {out}/compare.png")
     return 0
 
@@ -126,7 +129,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("-o", "--output", help="output directory (default out/NAME)")
     r.add_argument("--no-plots", action="store_true", help="skip the figures")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    r.add_argument("--overwrite", action="store_true", help="replace an existing output directory's files")
+    r.add_argument(
+        "--overwrite", action="store_true", help="replace an existing output directory's files"
+    )
     r.set_defaults(func=_cmd_run)
     pr = sub.add_parser("preset", help="list presets or print one as TOML")
     pr.add_argument("action", choices=["list", "show"])

@@ -77,7 +77,7 @@ class AtmosphereTable:
         n = int(np.ceil((hi - lo) / dh)) + 1
         h = lo + dh * np.arange(n)
         h[-1] = min(h[-1], env.h_max)
-        st = env.state(h)
+        st = env.state(h.astype(np.float64))
         data = np.column_stack([st.temperature, np.log(st.pressure), np.log(st.density)])
         return cls(
             h0=lo,

@@ -41,7 +41,7 @@ def balloon_properties(
     added-mass rate d(C_a rho V)/dt = C_a (rho dV/dt + V drho/dh vz) enters the force
     -d/dt(m_a (v - U)) (Ohl, Tijink & Prosperetti 2003, JFM 482).
     """
-    temp, p, rho, dtemp, dlnp, dlnr, g = atmosphere(atm, h)
+    temp, p, rho, dtemp, dlnp, dlnr, _ = atmosphere(atm, h)
     t_gas = temp + bf[B_SUPERHEAT]
     rho_lift = gas_density(p, bf[B_RLIFT], t_gas)
     rho_amb_gas = gas_density(p, atm[A_RAMB], t_gas)

@@ -8,13 +8,14 @@ the tether (for a balloon, to its envelope mass; for an anchor, nowhere).
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from flighttrain.constants import MOLAR_MASS, specific_gas_constant
 from flighttrain.environment import AtmosphereTable, get_environment
-from flighttrain.model import layout as L
+from flighttrain.model import layout as lay
 from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.physics.tether import damping_from_ratio
 from flighttrain.scenario.schema import Anchor, Balloon, Parachute, PointMass, Scenario, Tether
@@ -25,7 +26,7 @@ class Model:
     """A scenario compiled for the numeric core, with the names that label its arrays."""
 
     scenario: Scenario
-    layout: L.StateLayout
+    layout: lay.StateLayout
     node_f: NDArray[np.float64]
     link_i: NDArray[np.int64]
     link_f: NDArray[np.float64]
@@ -48,7 +49,7 @@ class Model:
         """Number of nodes (bodies and interior tether nodes)."""
         return int(self.node_f.shape[0])
 
-    def args(self, link_f: NDArray[np.float64] | None = None) -> tuple[NDArray, ...]:  # type: ignore[type-arg]
+    def args(self, link_f: NDArray[np.float64] | None = None) -> tuple[NDArray[Any], ...]:
         """The argument tuple of `forces.rhs` / `jacobian.jacobian` after (t, y, out)."""
         work = np.zeros((self.n_nodes + len(self.bal_i), 4))
         return (
@@ -69,12 +70,14 @@ class Model:
         return self.item_nodes[item][0]
 
 
-def _node_row(mass: float, cds: float = 0.0, addvol: float = 0.0, fixed: bool = False) -> list[float]:
-    row = [0.0] * L.N_COLS
-    row[L.N_MASS] = mass
-    row[L.N_CDS] = cds
-    row[L.N_ADDVOL] = addvol
-    row[L.N_FIXED] = 1.0 if fixed else 0.0
+def _node_row(
+    mass: float, cds: float = 0.0, addvol: float = 0.0, fixed: bool = False
+) -> list[float]:
+    row = [0.0] * lay.N_COLS
+    row[lay.N_MASS] = mass
+    row[lay.N_CDS] = cds
+    row[lay.N_ADDVOL] = addvol
+    row[lay.N_FIXED] = 1.0 if fixed else 0.0
     return row
 
 
@@ -93,7 +96,9 @@ def _body_row(body: PointMass | Balloon | Parachute | Anchor) -> list[float]:
 def _segment_damping(tether: Tether, l0: float) -> float:
     if tether.damping is not None:
         return tether.damping
-    return damping_from_ratio(tether.damping_ratio, tether.axial_stiffness, l0, tether.linear_density * l0)
+    return damping_from_ratio(
+        tether.damping_ratio, tether.axial_stiffness, l0, tether.linear_density * l0
+    )
 
 
 def build_model(scenario: Scenario) -> Model:
@@ -128,12 +133,12 @@ def build_model(scenario: Scenario) -> Model:
             end_mass[upper] = end_mass.get(upper, 0.0) + 0.5 * m_seg
             item_links[tether.name] = []
             for s in range(tether.segments):
-                row = [0.0] * L.L_COLS
-                row[L.L_L0] = l0
-                row[L.L_EA] = tether.axial_stiffness
-                row[L.L_DAMP] = _segment_damping(tether, l0)
-                row[L.L_CDL] = tether.drag_coefficient * tether.diameter * l0
-                row[L.L_ACTIVE] = 1.0
+                row = [0.0] * lay.L_COLS
+                row[lay.L_L0] = l0
+                row[lay.L_EA] = tether.axial_stiffness
+                row[lay.L_DAMP] = _segment_damping(tether, l0)
+                row[lay.L_CDL] = tether.drag_coefficient * tether.diameter * l0
+                row[lay.L_ACTIVE] = 1.0
                 link_rows_i.append([chain[s], chain[s + 1]])
                 link_rows_f.append(row)
                 item_links[tether.name].append(len(link_names))
@@ -144,38 +149,38 @@ def build_model(scenario: Scenario) -> Model:
 
     balloons = [(k, it) for k, it in enumerate(items) if isinstance(it, Balloon)]
     balloon_nodes = [item_nodes[b.name][0] for _, b in balloons]
-    layout = L.StateLayout.for_chain(len(node_rows), balloon_nodes)
-    node_f = np.array(node_rows, dtype=float).reshape(-1, L.N_COLS)
+    layout = lay.StateLayout.for_chain(len(node_rows), balloon_nodes)
+    node_f = np.array(node_rows, dtype=float).reshape(-1, lay.N_COLS)
     for node, m in end_mass.items():
-        if node_f[node, L.N_FIXED] == 0.0 and node not in balloon_nodes:
-            node_f[node, L.N_MASS] += m
+        if node_f[node, lay.N_FIXED] == 0.0 and node not in balloon_nodes:
+            node_f[node, lay.N_MASS] += m
 
-    bal_i = np.zeros((len(balloons), L.BI_COLS), dtype=np.int64)
-    bal_f = np.zeros((len(balloons), L.B_COLS))
+    bal_i = np.zeros((len(balloons), lay.BI_COLS), dtype=np.int64)
+    bal_f = np.zeros((len(balloons), lay.B_COLS))
     infl_rows: list[tuple[float, float]] = []
     breakpoints: set[float] = set()
     for b, (_, bal) in enumerate(balloons):
         node = balloon_nodes[b]
-        bal_i[b, L.BI_NODE] = node
-        bal_i[b, L.BI_PHASE] = layout.phase_index[b]
-        bal_i[b, L.BI_TAB0] = len(infl_rows)
-        bal_i[b, L.BI_TABN] = len(bal.inflation.times)
-        bal_i[b, L.BI_KIND] = (
-            L.INFLATION_RADIUS if bal.inflation.kind == "radius" else L.INFLATION_GAS_MASS
+        bal_i[b, lay.BI_NODE] = node
+        bal_i[b, lay.BI_PHASE] = layout.phase_index[b]
+        bal_i[b, lay.BI_TAB0] = len(infl_rows)
+        bal_i[b, lay.BI_TABN] = len(bal.inflation.times)
+        bal_i[b, lay.BI_KIND] = (
+            lay.INFLATION_RADIUS if bal.inflation.kind == "radius" else lay.INFLATION_GAS_MASS
         )
         infl_rows.extend(zip(bal.inflation.times, bal.inflation.values, strict=True))
         breakpoints.update(bal.inflation.times)
         axis = np.asarray(bal.shedding_axis, dtype=float)
         axis /= np.linalg.norm(axis)
-        bal_f[b, L.B_ENV] = bal.envelope_mass + end_mass.get(node, 0.0)
-        bal_f[b, L.B_FRAC] = bal.lift_gas_fraction
-        bal_f[b, L.B_RLIFT] = specific_gas_constant(MOLAR_MASS[bal.lift_gas])
-        bal_f[b, L.B_CD] = bal.drag_coefficient
-        bal_f[b, L.B_CS] = bal.shedding_coefficient
-        bal_f[b, L.B_SR] = bal.strouhal
-        bal_f[b, L.B_CA] = bal.added_mass_coefficient
-        bal_f[b, L.B_AX : L.B_AZ + 1] = axis
-        bal_f[b, L.B_SUPERHEAT] = bal.superheat
+        bal_f[b, lay.B_ENV] = bal.envelope_mass + end_mass.get(node, 0.0)
+        bal_f[b, lay.B_FRAC] = bal.lift_gas_fraction
+        bal_f[b, lay.B_RLIFT] = specific_gas_constant(MOLAR_MASS[bal.lift_gas])
+        bal_f[b, lay.B_CD] = bal.drag_coefficient
+        bal_f[b, lay.B_CS] = bal.shedding_coefficient
+        bal_f[b, lay.B_SR] = bal.strouhal
+        bal_f[b, lay.B_CA] = bal.added_mass_coefficient
+        bal_f[b, lay.B_AX : lay.B_AZ + 1] = axis
+        bal_f[b, lay.B_SUPERHEAT] = bal.superheat
 
     env = get_environment(scenario.environment)
     table = AtmosphereTable.from_environment(env, env.h_min, env.h_max)
@@ -186,8 +191,8 @@ def build_model(scenario: Scenario) -> Model:
         scenario=scenario,
         layout=layout,
         node_f=node_f,
-        link_i=np.array(link_rows_i, dtype=np.int64).reshape(-1, L.LI_COLS),
-        link_f=np.array(link_rows_f, dtype=float).reshape(-1, L.L_COLS),
+        link_i=np.array(link_rows_i, dtype=np.int64).reshape(-1, lay.LI_COLS),
+        link_f=np.array(link_rows_f, dtype=float).reshape(-1, lay.L_COLS),
         bal_i=bal_i,
         bal_f=bal_f,
         infl=infl,
@@ -205,6 +210,8 @@ def balloon_size(model: Model, t: float, y: NDArray[np.float64]) -> NDArray[np.f
     """Radius [m] of every balloon at state y, time t."""
     out = np.zeros(len(model.bal_i))
     for b in range(len(model.bal_i)):
-        o = model.layout.node_offset[model.bal_i[b, L.BI_NODE]]
-        out[b] = balloon_properties(t, y[o + 2], y[o + 5], model.bal_i[b], model.bal_f[b], model.infl, model.atm)[0]
+        o = model.layout.node_offset[model.bal_i[b, lay.BI_NODE]]
+        out[b] = balloon_properties(
+            t, y[o + 2], y[o + 5], model.bal_i[b], model.bal_f[b], model.infl, model.atm
+        )[0]
     return out

@@ -133,7 +133,9 @@ def assemble(
             nz = bal_f[b, B_AZ] - along * wz
             nn = math.sqrt(nx * nx + ny * ny + nz * nz)
             if nn > 1e-9:
-                f = shedding_force_magnitude(rho, speed, bal_f[b, B_CS], area, y[bal_i[b, BI_PHASE]])
+                f = shedding_force_magnitude(
+                    rho, speed, bal_f[b, B_CS], area, y[bal_i[b, BI_PHASE]]
+                )
                 sx, sy, sz = f * nx / nn, f * ny / nn, f * nz / nn
         phase_rate[b] = 2.0 * math.pi * shedding_frequency(speed, 2.0 * radius, bal_f[b, B_SR])
         force[i, 0] += fx + sx - m_add_rate * vx

@@ -41,8 +41,8 @@ def net_vertical_force(model: Model, descent_speed: float) -> float:
     force = np.zeros((n, 3))
     mass = np.zeros(n)
     phase_rate = np.zeros(len(model.bal_i))
-    args = model.args()
-    assemble(0.0, y, *args[:-1], force, mass, phase_rate)
+    nf, no, li, lf, bi, bf, infl, atm, wnd, _ = model.args()
+    assemble(0.0, y, nf, no, li, lf, bi, bf, infl, atm, wnd, force, mass, phase_rate)
     return float(force[:, 2].sum())
 
 

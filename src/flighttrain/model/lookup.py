@@ -60,9 +60,7 @@ def atmosphere(
 
 
 @jit
-def piecewise_linear(
-    tab: NDArray[np.float64], start: int, n: int, t: float
-) -> tuple[float, float]:
+def piecewise_linear(tab: NDArray[np.float64], start: int, n: int, t: float) -> tuple[float, float]:
     """Value and slope of the table rows tab[start:start+n] = (t_k, v_k) at time t.
 
     Constant (slope 0) before the first and after the last knot. The knots are

@@ -10,9 +10,7 @@ from flighttrain.physics._jit import jit
 
 
 @jit
-def gas_mass(
-    volume: float, lift_fraction: float, rho_lift: float, rho_ambient_gas: float
-) -> float:
+def gas_mass(volume: float, lift_fraction: float, rho_lift: float, rho_ambient_gas: float) -> float:
     """Enclosed gas mass M_He + M_air = a V rho_He + (1 - a) V rho_air [kg] (paper Sec. II.A).
 
     volume [m^3]; lift_fraction a [-]; rho_lift, rho_ambient_gas at gas temperature [kg/m^3].

@@ -5,9 +5,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
 
 
 def _group_max(ds: xr.Dataset, prefix: str) -> xr.DataArray:
@@ -64,8 +64,8 @@ def snapshots(ds: xr.Dataset, path: Path, times: list[float] | None = None) -> P
         k = int(np.argmin(np.abs(t - tk)))
         ref = pos[k, 0]
         for j, (a, b) in enumerate(lo_hi):
-            style = "-" if active[k, j] else ":"
-            ax.plot(pos[k, [a, b], 0] - ref[0], pos[k, [a, b], 2] - ref[2], "k" + style, lw=0.8)
+            if active[k, j]:  # a cut link is no longer part of the train
+                ax.plot(pos[k, [a, b], 0] - ref[0], pos[k, [a, b], 2] - ref[2], "k-", lw=0.8)
         ax.plot(pos[k, :, 0] - ref[0], pos[k, :, 2] - ref[2], ".", ms=2)
         r = float(ds.balloon_radius.values[k]) if np.isfinite(ds.balloon_radius.values[k]) else 0
         bnode = _balloon_node(ds)

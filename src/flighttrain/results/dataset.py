@@ -1,7 +1,10 @@
 """The results dataset: the public names users' scripts read (see docs/results.md)."""
 
+from typing import Any
+
 import numpy as np
 import xarray as xr
+from numpy.typing import NDArray
 
 from flighttrain import __version__
 from flighttrain.model.build import Model
@@ -10,7 +13,7 @@ from flighttrain.scenario.load import scenario_to_toml
 from flighttrain.sim.driver import Run
 
 
-def _var(dims: tuple[str, ...], data: np.ndarray, units: str, long_name: str) -> xr.Variable:  # type: ignore[type-arg]
+def _var(dims: tuple[str, ...], data: NDArray[Any], units: str, long_name: str) -> xr.Variable:
     return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
 
 
@@ -23,12 +26,17 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
     ds = xr.Dataset(
         data_vars={
             "node_position": _var(
-                ("time", "node", "axis"), model.layout.positions(y), "m", "node position in N (z up)"
+                ("time", "node", "axis"),
+                model.layout.positions(y),
+                "m",
+                "node position in N (z up)",
             ),
             "node_velocity": _var(
                 ("time", "node", "axis"), model.layout.velocities(y), "m s-1", "node velocity in N"
             ),
-            "balloon_radius": _var(("time",), diag.balloon_radius(model, t, y), "m", "balloon radius"),
+            "balloon_radius": _var(
+                ("time",), diag.balloon_radius(model, t, y), "m", "balloon radius"
+            ),
             "link_tension": _var(("time", "link"), tensions, "N", "tether segment tension"),
             "link_active": _var(
                 ("time", "link"), run.link_active.astype(np.int8), "1", "1 if the link is connected"
@@ -45,16 +53,24 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "link_upper_node": _var(
                 ("link",), model.link_i[:, 1].astype(np.int32), "1", "index of the upper end node"
             ),
-            "event_time": _var(("event",), np.array([e.time for e in run.events]), "s", "event time"),
+            "event_time": _var(
+                ("event",), np.array([e.time for e in run.events]), "s", "event time"
+            ),
             "event_reason": xr.Variable(
-                ("event",), np.array([e.reason for e in run.events], dtype=str), {"long_name": "why"}
+                ("event",),
+                np.array([e.reason for e in run.events], dtype=str),
+                {"long_name": "why"},
             ),
         },
         coords={
             "time": _var(("time",), t, "s", "time"),
-            "node_name": _var(("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"),
+            "node_name": _var(
+                ("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"
+            ),
             "axis": ("axis", np.array(["x", "y", "z"])),
-            "link_name": _var(("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"),
+            "link_name": _var(
+                ("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"
+            ),
             "event_name": _var(("event",), np.array(names, dtype=str), "1", "event"),
         },
         attrs={

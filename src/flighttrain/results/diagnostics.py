@@ -3,7 +3,7 @@
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model import layout as L
+from flighttrain.model import layout as lay
 from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.model.build import Model
 from flighttrain.physics.tether import tension
@@ -15,8 +15,8 @@ def link_tensions(
     """Tension of every link [N], shape (n_samples, n_links); zero where cut or slack."""
     pos = model.layout.positions(y)
     vel = model.layout.velocities(y)
-    lo = model.link_i[:, L.LI_LOWER]
-    hi = model.link_i[:, L.LI_UPPER]
+    lo = model.link_i[:, lay.LI_LOWER]
+    hi = model.link_i[:, lay.LI_UPPER]
     d = pos[:, hi] - pos[:, lo]
     length = np.linalg.norm(d, axis=-1)
     rate = np.einsum("tlk,tlk->tl", d / length[..., None], vel[:, hi] - vel[:, lo])
@@ -24,19 +24,23 @@ def link_tensions(
     for j in range(len(lo)):
         f = model.link_f[j]
         for k in range(len(y)):
-            out[k, j] = tension(length[k, j], rate[k, j], f[L.L_L0], f[L.L_EA], f[L.L_DAMP])
+            out[k, j] = tension(length[k, j], rate[k, j], f[lay.L_L0], f[lay.L_EA], f[lay.L_DAMP])
     return np.where(active, out, 0.0)
 
 
-def balloon_radius(model: Model, t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+def balloon_radius(
+    model: Model, t: NDArray[np.float64], y: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Radius of the (single) balloon [m] at each sample; NaN if the train has none."""
     if len(model.bal_i) == 0:
         return np.full(len(t), np.nan)
     bi = model.bal_i[0]
-    o = model.layout.node_offset[bi[L.BI_NODE]]
+    o = model.layout.node_offset[bi[lay.BI_NODE]]
     return np.array(
         [
-            balloon_properties(tk, yk[o + 2], yk[o + 5], bi, model.bal_f[0], model.infl, model.atm)[0]
+            balloon_properties(tk, yk[o + 2], yk[o + 5], bi, model.bal_f[0], model.infl, model.atm)[
+                0
+            ]
             for tk, yk in zip(t, y, strict=True)
         ]
     )
@@ -51,7 +55,7 @@ def swing_angles(
     Returns (angle from the vertical, 0..180; signed angle in the x-z plane, positive
     when the gondola is displaced toward +x below the balloon).
     """
-    top = int(model.bal_i[0, L.BI_NODE]) if len(model.bal_i) else model.n_nodes - 1
+    top = int(model.bal_i[0, lay.BI_NODE]) if len(model.bal_i) else model.n_nodes - 1
     pos = model.layout.positions(y)
     d = pos[:, top] - pos[:, 0]
     cos = d[:, 2] / np.linalg.norm(d, axis=-1)

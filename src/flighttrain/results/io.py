@@ -13,7 +13,8 @@ def prepare_output_dir(path: Path, overwrite: bool) -> Path:
     """Create `path`; refuse (one-line error) if it already holds a result and not `overwrite`."""
     if path.exists() and any(path.iterdir()) and not overwrite:
         raise OutputExistsError(
-            f"output: {str(path)!r} already exists and is not empty; choose another -o or pass --overwrite"
+            f"output: {str(path)!r} already exists and is not empty; "
+            "choose another -o or pass --overwrite"
         )
     path.mkdir(parents=True, exist_ok=True)
     return path

@@ -61,6 +61,8 @@ def format_summary(s: Summary) -> str:
         lines.append(f"peak tension {g:<12} {peak:12.2f} N at t = {tp:.2f} s (sampled)")
     lines.append(f"max swing               {s.max_swing_deg:8.2f} deg")
     lo, hi = s.residual_window
-    lines.append(f"residual swing          {s.residual_swing_deg:8.2f} deg (max over {lo:.0f}-{hi:.0f} s)")
+    lines.append(
+        f"residual swing          {s.residual_swing_deg:8.2f} deg (max over {lo:.0f}-{hi:.0f} s)"
+    )
     lines.append(f"wall time {s.wall_time_s:.2f} s, {s.steps} steps")
     return "\n".join(lines)

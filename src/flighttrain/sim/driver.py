@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model import layout as L
+from flighttrain.model import layout as lay
 from flighttrain.model.build import Model
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
@@ -93,16 +93,28 @@ def _release(model: Model) -> _Release | None:
 
 def _watched(model: Model, rel: _Release | None) -> list[ev.Event]:
     out = [
-        ev.Event("ground_contact", ev.ALTITUDE, a=0, value=model.scenario.ground_altitude, direction=-1)
+        ev.Event(
+            "ground_contact", ev.ALTITUDE, a=0, value=model.scenario.ground_altitude, direction=-1
+        )
     ]
     if rel is None or rel.cut:
         return out
     if rel.on_altitude:
         out.append(
-            ev.Event("release_altitude", ev.ALTITUDE_DIFFERENCE, a=rel.parachute, b=rel.balloon, direction=-1)
+            ev.Event(
+                "release_altitude",
+                ev.ALTITUDE_DIFFERENCE,
+                a=rel.parachute,
+                b=rel.balloon,
+                direction=-1,
+            )
         )
     if rel.on_slack and not rel.armed:
-        out.append(ev.Event("release_armed", ev.LINK_TENSION, a=rel.link, value=rel.arm_tension, direction=1))
+        out.append(
+            ev.Event(
+                "release_armed", ev.LINK_TENSION, a=rel.link, value=rel.arm_tension, direction=1
+            )
+        )
     if rel.on_slack and rel.armed:
         out.append(ev.Event("release_slack", ev.LINK_TENSION, a=rel.link, value=0.0, direction=-1))
     return out
@@ -124,7 +136,9 @@ def _closures(model: Model, link_f: NDArray[np.float64], watched: list[ev.Event]
     def fun(t: float, y: NDArray[np.float64], yp: NDArray[np.float64]) -> None:
         rhs(t, y, yp, nf, no, li, lf, bi, bf, inf, atm, wnd, wk)
 
-    def jac(t: float, y: NDArray[np.float64], yp: NDArray[np.float64], jj: NDArray[np.float64]) -> None:
+    def jac(
+        t: float, y: NDArray[np.float64], yp: NDArray[np.float64], jj: NDArray[np.float64]
+    ) -> None:
         jacobian(t, y, jj, nf, no, li, lf, bi, bf, inf, atm, wnd, wk)
 
     def events(t: float, y: NDArray[np.float64], out: NDArray[np.float64]) -> None:
@@ -151,12 +165,12 @@ def integrate(
     rel = _release(model)
     tol = tolerances(model)
     bands = bandwidth(model)
-    h_lo = model.atm[L.A_H0]
-    h_hi = h_lo + model.atm[L.A_DH] * (model.atm[L.A_N] - 1)
+    h_lo = model.atm[lay.A_H0]
+    h_hi = h_lo + model.atm[lay.A_DH] * (model.atm[lay.A_N] - 1)
 
     ts: list[float] = [0.0]
     ys: list[NDArray[np.float64]] = [y.copy()]
-    actives: list[NDArray[np.bool_]] = [link_f[:, L.L_ACTIVE] != 0.0]
+    actives: list[NDArray[np.bool_]] = [link_f[:, lay.L_ACTIVE] != 0.0]
     run = Run(t=np.zeros(0), y=np.zeros((0, len(y))), link_active=np.zeros((0, 0), dtype=bool))
     t = 0.0
     k_out = 1
@@ -165,13 +179,18 @@ def integrate(
     while running and t < t_end:
         watched = _watched(model, rel)
         fun, jac, events = _closures(model, link_f, watched)
-        seg = Segment(fun, jac, t, y, tol, bands, events, [e.direction for e in watched], run.counters)
+        seg = Segment(
+            fun, jac, t, y, tol, bands, events, [e.direction for e in watched], run.counters
+        )
         t_stop = next(s for s in stops if s > t)
         while True:
             target = min(t_grid[k_out], t_stop) if k_out < n_out else t_stop
             step = seg.advance(target, t_stop)
             if not step.ok:
-                run.complete, run.message = False, f"integration failed at t = {step.t:.6g} s: {step.message}"
+                run.complete, run.message = (
+                    False,
+                    f"integration failed at t = {step.t:.6g} s: {step.message}",
+                )
                 running = False
                 break
             t, y = step.t, step.y
@@ -182,13 +201,15 @@ def integrate(
             z = y[model.layout.node_offset + 2]
             if z.min() < h_lo or z.max() > h_hi:
                 run.complete = False
-                run.message = f"altitude left the atmosphere table [{h_lo:g}, {h_hi:g}] m at t = {t:.6g} s"
+                run.message = (
+                    f"altitude left the atmosphere table [{h_lo:g}, {h_hi:g}] m at t = {t:.6g} s"
+                )
                 running = False
                 break
             if k_out < n_out and t >= t_grid[k_out] - 1e-12 and step.event is None:
                 ts.append(t)
                 ys.append(y.copy())
-                actives.append(link_f[:, L.L_ACTIVE] != 0.0)
+                actives.append(link_f[:, lay.L_ACTIVE] != 0.0)
                 k_out += 1
                 if progress is not None:
                     progress(t)
@@ -205,7 +226,7 @@ def integrate(
                     assert rel is not None
                     rel.cut = True
                     link_f = link_f.copy()
-                    link_f[rel.link, L.L_ACTIVE] = 0.0
+                    link_f[rel.link, lay.L_ACTIVE] = 0.0
                 break
             if t >= t_stop:
                 break

@@ -1,0 +1,58 @@
+"""The command line: exit codes, one-line errors, results never overwritten silently."""
+
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+from flighttrain.cli import main
+from flighttrain.scenario.load import preset_text
+
+
+def _short_scenario(tmp_path: Path, t_end: float = 0.5) -> Path:
+    text = preset_text("descent-fast").replace("t_end = 200.0", f"t_end = {t_end}")
+    f = tmp_path / "short.toml"
+    f.write_text(text)
+    return f
+
+
+def test_bad_input_exits_2_with_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    f = tmp_path / "bad.toml"
+    f.write_text(preset_text("descent-fast").replace("mass = 5.0", "mass = -1.0", 1))
+    assert main(["validate", str(f)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "train[0].mass = -1.0" in err
+    assert "Traceback" not in err
+
+
+def test_missing_file_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "does/not/exist.toml"]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_run_writes_results_and_refuses_to_overwrite(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    f = _short_scenario(tmp_path)
+    out = tmp_path / "run"
+    assert main(["run", str(f), "-o", str(out), "--quiet"]) == 0
+    ds = xr.load_dataset(out / "result.nc")
+    # the time axis is the fixed output grid 0, 0.02, ..., 0.5 (50 Hz)
+    assert ds.sizes["time"] == 26
+    for name in ("node_position", "link_tension", "balloon_radius", "swing_angle_deg"):
+        assert "units" in ds[name].attrs and "long_name" in ds[name].attrs
+    before = (out / "result.nc").stat().st_mtime_ns
+    assert main(["run", str(f), "-o", str(out), "--quiet"]) == 2
+    assert "already exists" in capsys.readouterr().err
+    assert (out / "result.nc").stat().st_mtime_ns == before
+
+
+def test_preset_list_and_show(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["preset", "list"]) == 0
+    names = capsys.readouterr().out.split()
+    assert {"descent-fast", "descent-slow"} <= set(names)
+    assert main(["preset", "show", "descent-slow"]) == 0
+    assert 'name = "descent-slow"' in capsys.readouterr().out
