@@ -58,7 +58,7 @@ def swing_angles(
     top = int(model.bal_i[0, lay.BI_NODE]) if len(model.bal_i) else model.n_nodes - 1
     pos = model.layout.positions(y)
     d = pos[:, top] - pos[:, 0]
-    cos = d[:, 2] / np.linalg.norm(d, axis=-1)
-    angle = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    # atan2 keeps full precision near 0 deg, where arccos(cos) loses half the digits
+    angle = np.degrees(np.arctan2(np.hypot(d[:, 0], d[:, 1]), d[:, 2]))
     planar = np.degrees(np.arctan2(-d[:, 0], d[:, 2]))
     return angle, planar

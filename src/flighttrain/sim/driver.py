@@ -17,7 +17,7 @@ from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
 from flighttrain.model.jacobian import jacobian
 from flighttrain.sim import events as ev
-from flighttrain.sim.integrator import Counters, Segment, Tolerances
+from flighttrain.sim.integrator import Advance, Counters, Segment, Tolerances
 
 
 @dataclass
@@ -147,14 +147,46 @@ def _closures(model: Model, link_f: NDArray[np.float64], watched: list[ev.Event]
     return fun, jac, events
 
 
+def _failure(model: Model, step: Advance, counters: Counters) -> str | None:
+    """Why the run cannot go on after `step`, or None."""
+    if not step.ok:
+        return f"integration failed at t = {step.t:.6g} s: {step.message}"
+    if not np.all(np.isfinite(step.y)):
+        return f"state became non-finite at t = {step.t:.6g} s"
+    h_lo = model.atm[lay.A_H0]
+    h_hi = h_lo + model.atm[lay.A_DH] * (model.atm[lay.A_N] - 1)
+    z = step.y[model.layout.node_offset + 2]
+    if z.min() < h_lo or z.max() > h_hi:
+        return f"altitude left the atmosphere table [{h_lo:g}, {h_hi:g}] m at t = {step.t:.6g} s"
+    if counters.steps > model.scenario.solver.max_steps:
+        budget = model.scenario.solver.max_steps
+        return f"step budget solver.max_steps = {budget} used up at t = {step.t:.6g} s"
+    return None
+
+
+def _apply_event(
+    rel: _Release | None, name: str, link_f: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Carry out a release event; returns the link table for the next segment."""
+    if name in ("release_armed", "release_altitude", "release_slack"):
+        assert rel is not None
+        if name == "release_armed":
+            rel.armed = True
+            return link_f
+        rel.cut = True
+        link_f = link_f.copy()
+        link_f[rel.link, lay.L_ACTIVE] = 0.0
+    return link_f
+
+
 def integrate(
     model: Model,
     progress: Callable[[float], None] | None = None,
 ) -> Run:
     """Integrate `model` from its initial state to t_end, through its events.
 
-    Returns what was computed even if the integration fails part-way; `complete` and
-    `message` say how it ended.
+    Returns what was computed even if the integration fails part-way or is interrupted
+    (Ctrl-C); `complete` and `message` say how it ended.
     """
     solver = model.scenario.solver
     t_end = solver.t_end
@@ -165,9 +197,6 @@ def integrate(
     rel = _release(model)
     tol = tolerances(model)
     bands = bandwidth(model)
-    h_lo = model.atm[lay.A_H0]
-    h_hi = h_lo + model.atm[lay.A_DH] * (model.atm[lay.A_N] - 1)
-
     ts: list[float] = [0.0]
     ys: list[NDArray[np.float64]] = [y.copy()]
     actives: list[NDArray[np.bool_]] = [link_f[:, lay.L_ACTIVE] != 0.0]
@@ -176,60 +205,39 @@ def integrate(
     k_out = 1
     stops = [*model.breakpoints, t_end]
     running = True
-    while running and t < t_end:
-        watched = _watched(model, rel)
-        fun, jac, events = _closures(model, link_f, watched)
-        seg = Segment(
-            fun, jac, t, y, tol, bands, events, [e.direction for e in watched], run.counters
-        )
-        t_stop = next(s for s in stops if s > t)
-        while True:
-            target = min(t_grid[k_out], t_stop) if k_out < n_out else t_stop
-            step = seg.advance(target, t_stop)
-            if not step.ok:
-                run.complete, run.message = (
-                    False,
-                    f"integration failed at t = {step.t:.6g} s: {step.message}",
-                )
-                running = False
-                break
-            t, y = step.t, step.y
-            if not np.all(np.isfinite(y)):
-                run.complete, run.message = False, f"state became non-finite at t = {t:.6g} s"
-                running = False
-                break
-            z = y[model.layout.node_offset + 2]
-            if z.min() < h_lo or z.max() > h_hi:
-                run.complete = False
-                run.message = (
-                    f"altitude left the atmosphere table [{h_lo:g}, {h_hi:g}] m at t = {t:.6g} s"
-                )
-                running = False
-                break
-            if k_out < n_out and t >= t_grid[k_out] - 1e-12 and step.event is None:
-                ts.append(t)
-                ys.append(y.copy())
-                actives.append(link_f[:, lay.L_ACTIVE] != 0.0)
-                k_out += 1
-                if progress is not None:
-                    progress(t)
-            if step.event is not None:
-                name = watched[step.event].name
-                run.events.append(EventRecord(t, name, _REASONS[name]))
-                if name == "ground_contact":
-                    run.message = f"ground contact at t = {t:.6g} s"
-                    running = False
-                elif name == "release_armed":
-                    assert rel is not None
-                    rel.armed = True
-                else:
-                    assert rel is not None
-                    rel.cut = True
-                    link_f = link_f.copy()
-                    link_f[rel.link, lay.L_ACTIVE] = 0.0
-                break
-            if t >= t_stop:
-                break
+    try:
+        while running and t < t_end:
+            watched = _watched(model, rel)
+            fun, jac, events = _closures(model, link_f, watched)
+            directions = [e.direction for e in watched]
+            seg = Segment(fun, jac, t, y, tol, bands, events, directions, run.counters)
+            t_stop = next(s for s in stops if s > t)
+            while True:
+                target = min(t_grid[k_out], t_stop) if k_out < n_out else t_stop
+                step = seg.advance(target, t_stop)
+                why = _failure(model, step, run.counters)
+                if why is not None:
+                    run.complete, run.message, running = False, why, False
+                    break
+                t, y = step.t, step.y
+                if k_out < n_out and t >= t_grid[k_out] - 1e-12 and step.event is None:
+                    ts.append(t)
+                    ys.append(y.copy())
+                    actives.append(link_f[:, lay.L_ACTIVE] != 0.0)
+                    k_out += 1
+                    if progress is not None:
+                        progress(t)
+                if step.event is not None:
+                    name = watched[step.event].name
+                    run.events.append(EventRecord(t, name, _REASONS[name]))
+                    link_f = _apply_event(rel, name, link_f)
+                    if name == "ground_contact":
+                        run.message, running = f"ground contact at t = {t:.6g} s", False
+                    break
+                if t >= t_stop:
+                    break
+    except KeyboardInterrupt:
+        run.complete, run.message = False, f"interrupted by the user at t = {t:.6g} s"
     run.t = np.array(ts)
     run.y = np.array(ys)
     run.link_active = np.array(actives)
