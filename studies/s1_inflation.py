@@ -1,57 +1,92 @@
 """S1 study: residual gondola swing for fast vs slow inflation, paper-literal and presets.
 
-Run: `.venv/bin/python studies/s1_inflation.py` (about 6 minutes: the literal fast case
-goes into slack-tether whipping and needs millions of steps). Writes
+Run: `.venv/bin/python studies/s1_inflation.py` (about 10 minutes: the literal 5-s case
+goes into slack-tether whipping and needs about 19 million steps). Writes
 studies/results/s1_inflation.json and docs/figures/s1-inflation.png; docs/validation.md
-quotes the numbers.
+quotes the numbers. Besides the four presets it runs the literal case with 20-s and
+50-s inflation, to show where the whipping response begins.
 """
 
 import json
 import sys
 from pathlib import Path
+from typing import Any
+
+import xarray as xr
 
 import flighttrain
 from flighttrain.plots.descent import compare
 from flighttrain.results.summary import summarize
+from flighttrain.scenario.schema import Balloon, Scenario
 
 PAIRS = {
     "paper-literal": ("descent-fast-paper", "descent-slow-paper"),
     "presets": ("descent-fast", "descent-slow"),
 }
+EXTRA_DURATIONS = [20.0, 50.0]  #: inflation times [s] for the literal case
 HERE = Path(__file__).parent
 
 
-def main() -> int:
-    """Run the four cases, print the table and save it with a figure."""
-    rows = {}
-    datasets = {}
-    for label, (fast, slow) in PAIRS.items():
-        for name in (fast, slow):
-            ds = flighttrain.simulate(name)
-            datasets[name] = ds
-            s = summarize(ds)
-            slack = [t for n, t in s.events if n.startswith("release_")]
-            rows[name] = {
-                "status": s.status,
-                "release_events": [(n, t) for n, t in s.events if n != "release_armed"],
-                "max_swing_deg": s.max_swing_deg,
-                "residual_swing_deg": s.residual_swing_deg,
-                "residual_window_s": s.residual_window,
-                "peak_tension_N": s.peak_tension,
-                "slack_samples_lower_tether": int((ds.link_tension.isel(link=0) == 0).sum()),
-                "wall_time_s": s.wall_time_s,
-                "steps": s.steps,
-            }
-            print(
-                f"{name:<20} cut {slack} max {s.max_swing_deg:7.2f} residual "
-                f"{s.residual_swing_deg:7.2f} deg  wall {s.wall_time_s:7.1f} s  {s.steps} steps"
+def with_inflation_time(scenario: Scenario, duration: float) -> Scenario:
+    """The scenario with its balloon's radius table stretched to `duration` seconds."""
+    train = []
+    for item in scenario.train:
+        if isinstance(item, Balloon):
+            times = [0.0, duration]
+            item = item.model_copy(
+                update={"inflation": item.inflation.model_copy(update={"times": times})}
             )
-        r = rows[slow]["residual_swing_deg"] / rows[fast]["residual_swing_deg"]
-        rows[f"{label}: residual slow/fast"] = r
-        print(f"{label}: residual swing slow/fast = {r:.3g}")
+        train.append(item)
+    name = f"{scenario.name}-{duration:g}s"
+    return scenario.model_copy(update={"train": train, "name": name})
+
+
+def row(ds: xr.Dataset) -> dict[str, Any]:
+    """The numbers the docs quote for one run."""
+    s = summarize(ds)
+    return {
+        "status": s.status,
+        "message": s.message,
+        "release_events": [(n, t) for n, t in s.events if n != "release_armed"],
+        "max_swing_deg": s.max_swing_deg,
+        "residual_swing_deg": s.residual_swing_deg,
+        "residual_window_s": s.residual_window,
+        "peak_tension_N": s.peak_tension,
+        "slack_samples_lower_tether": int((ds.link_tension.isel(link=0) == 0).sum()),
+        "samples": int(ds.sizes["time"]),
+        "wall_time_s": s.wall_time_s,
+        "steps": s.steps,
+    }
+
+
+def main() -> int:
+    """Run the cases, print the table and save it with a figure."""
+    rows: dict[str, Any] = {}
+    datasets = {}
+    runs: list[Scenario] = [flighttrain.load_scenario(n) for pair in PAIRS.values() for n in pair]
+    literal = flighttrain.load_scenario("descent-slow-paper")
+    runs += [with_inflation_time(literal, d) for d in EXTRA_DURATIONS]
+    for sc in runs:
+        ds = flighttrain.simulate(sc)
+        datasets[sc.name] = ds
+        r = rows[sc.name] = row(ds)
+        print(
+            f"{sc.name:<26} {r['status']:<10} cut {r['release_events']} "
+            f"max {r['max_swing_deg']:7.2f} residual {r['residual_swing_deg']:7.2f} deg, "
+            f"slack samples {r['slack_samples_lower_tether']}, "
+            f"wall {r['wall_time_s']:6.1f} s, {r['steps']} steps",
+            flush=True,
+        )
+    for label, (fast, slow) in PAIRS.items():
+        ratio = rows[slow]["residual_swing_deg"] / rows[fast]["residual_swing_deg"]
+        rows[f"{label}: residual slow/fast"] = ratio
+        print(f"{label}: residual swing slow/fast = {ratio:.3g}")
     out = HERE / "results" / "s1_inflation.json"
     out.write_text(json.dumps(rows, indent=2))
-    compare(datasets, HERE.parent / "docs" / "figures" / "s1-inflation.png")
+    compare(
+        {n: datasets[n] for pair in PAIRS.values() for n in pair},
+        HERE.parent / "docs" / "figures" / "s1-inflation.png",
+    )
     print(f"saved {out}")
     return 0
 

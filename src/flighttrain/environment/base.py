@@ -3,8 +3,10 @@
 Every planet implements `Environment`; the compiled model never calls it in the hot path.
 It asks once, at build time, for an `AtmosphereTable`: uniform altitude grid, temperature
 and log-pressure/log-density, interpolated linearly (log-linear for p and rho). With the
-default 5-m spacing the interpolation error of ln p is below 1e-8 for USSA76
-(second derivative of ln p about 3e-9 m^-2; error h^2/8 times that).
+default 5-m spacing the interpolation error of ln p and ln rho is below 2e-8 for USSA76
+(second derivative of ln p up to about 5e-9 m^-2 near the tropopause; error h^2/8 times
+that). Within one grid cell of a temperature-gradient break the table rounds the corner:
+T and rho there differ from the model by up to about 1.3e-5 relative.
 """
 
 from dataclasses import dataclass

@@ -103,7 +103,7 @@ def jacobian(
         ea = link_f[j, L_EA]
         damp = link_f[j, L_DAMP]
         ten = tension_raw(length, rate, l0, ea, damp)
-        if ten <= 0.0:
+        if ten <= 0.0 or length <= l0:
             continue
         a = node_off[lo]
         c = node_off[hi]

@@ -60,6 +60,23 @@ def atmosphere(
 
 
 @jit
+def _bracket(tab: NDArray[np.float64], start: int, n: int, t: float) -> int:
+    """Row lo in [start, start + n - 2] with tab[lo, 0] <= t < tab[lo + 1, 0] (bisection).
+
+    The caller handles t outside the table's first and last times.
+    """
+    lo = start
+    hi = start + n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if tab[mid, 0] <= t:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@jit
 def piecewise_linear(tab: NDArray[np.float64], start: int, n: int, t: float) -> tuple[float, float]:
     """Value and slope of the table rows tab[start:start+n] = (t_k, v_k) at time t.
 
@@ -71,15 +88,8 @@ def piecewise_linear(tab: NDArray[np.float64], start: int, n: int, t: float) -> 
     last = start + n - 1
     if t >= tab[last, 0]:
         return tab[last, 1], 0.0
-    lo = start
-    hi = last
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if tab[mid, 0] <= t:
-            lo = mid
-        else:
-            hi = mid
-    slope = (tab[hi, 1] - tab[lo, 1]) / (tab[hi, 0] - tab[lo, 0])
+    lo = _bracket(tab, start, n, t)
+    slope = (tab[lo + 1, 1] - tab[lo, 1]) / (tab[lo + 1, 0] - tab[lo, 0])
     return tab[lo, 1] + slope * (t - tab[lo, 0]), slope
 
 
@@ -91,17 +101,8 @@ def wind(wind_tab: NDArray[np.float64], t: float) -> tuple[float, float, float]:
         return wind_tab[0, 1], wind_tab[0, 2], wind_tab[0, 3]
     if t >= wind_tab[n - 1, 0]:
         return wind_tab[n - 1, 1], wind_tab[n - 1, 2], wind_tab[n - 1, 3]
-    lo = 0
-    hi = n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if wind_tab[mid, 0] <= t:
-            lo = mid
-        else:
-            hi = mid
-    w = (t - wind_tab[lo, 0]) / (wind_tab[hi, 0] - wind_tab[lo, 0])
-    return (
-        wind_tab[lo, 1] + w * (wind_tab[hi, 1] - wind_tab[lo, 1]),
-        wind_tab[lo, 2] + w * (wind_tab[hi, 2] - wind_tab[lo, 2]),
-        wind_tab[lo, 3] + w * (wind_tab[hi, 3] - wind_tab[lo, 3]),
-    )
+    lo = _bracket(wind_tab, 0, n, t)
+    w = (t - wind_tab[lo, 0]) / (wind_tab[lo + 1, 0] - wind_tab[lo, 0])
+    a = wind_tab[lo]
+    b = wind_tab[lo + 1]
+    return a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2]), a[3] + w * (b[3] - a[3])

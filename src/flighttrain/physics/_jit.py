@@ -1,11 +1,40 @@
-"""The one place that chooses Numba's compile options for the numeric core."""
+"""The one place that chooses Numba's compile options for the numeric core.
 
+Numba's on-disk cache checks only the source file of the function it caches, not the
+files of the functions it calls, so a changed force law in `physics/` would leave a
+stale `model.forces.rhs` in the cache. The cache directory is therefore keyed by a hash
+of the whole package's source: any edit starts a fresh cache (one compile, about 10 s).
+It lives under $NUMBA_CACHE_DIR if set, else ~/.cache/flighttrain (XDG_CACHE_HOME).
+"""
+
+import hashlib
+import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import numba
 
 F = TypeVar("F", bound=Callable[..., Any])
+
+
+def _source_hash() -> str:
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _cache_dir() -> str:
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "flighttrain"
+    )
+    return os.path.join(base, f"numba-{numba.__version__}-{_source_hash()}")
+
+
+numba.config.CACHE_DIR = _cache_dir()  # type: ignore[attr-defined]
 
 
 def jit(fn: F) -> F:

@@ -17,7 +17,14 @@ def tension_raw(length: float, length_rate: float, l0: float, ea: float, damping
 
 @jit
 def tension(length: float, length_rate: float, l0: float, ea: float, damping: float) -> float:
-    """Tether tension |T| = max(0, K eps + C eps_dot) [N]: a slack tether pushes nothing."""
+    """Tether tension |T| = max(0, K eps + C eps_dot) for eps > 0, else 0 [N].
+
+    Unilateral (paper after Eq. 3): a slack tether pushes nothing, and a tether shorter
+    than l0 pulls nothing either, however fast it is extending: its fibres are not yet
+    straight, so its damper carries no load (the same rule as MoorDyn's segments).
+    """
+    if length <= l0:
+        return 0.0
     t = tension_raw(length, length_rate, l0, ea, damping)
     return t if t > 0.0 else 0.0
 

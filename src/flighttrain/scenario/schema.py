@@ -151,7 +151,7 @@ class Solver(_Strict):
     atol_position: Positive = 1e-6  #: [m]
     atol_velocity: Positive = 1e-6  #: [m/s]
     max_step: NonNegative = 0.0  #: [s]; 0 = unbounded
-    max_steps: Annotated[int, Field(ge=100)] = 2_000_000  #: whole run
+    max_steps: Annotated[int, Field(ge=100)] = 50_000_000  #: whole run (a runaway guard)
 
 
 class Scenario(_Strict):
