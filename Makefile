@@ -18,8 +18,8 @@ demo: $(STAMP)
 	$(BIN)/flighttrain compare out/descent-fast out/descent-slow -o out/compare --overwrite
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests bench
-	$(BIN)/ruff format --check src tests bench
+	$(BIN)/ruff check src tests bench studies
+	$(BIN)/ruff format --check src tests bench studies
 	$(BIN)/mypy
 
 test: lint

@@ -56,3 +56,21 @@ def test_preset_list_and_show(capsys: pytest.CaptureFixture[str]) -> None:
     assert {"descent-fast", "descent-slow"} <= set(names)
     assert main(["preset", "show", "descent-slow"]) == 0
     assert 'name = "descent-slow"' in capsys.readouterr().out
+
+
+def test_incomplete_run_keeps_results_and_exits_1(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # a step budget far below what 0.5 s needs (about 700 steps) stops the run part-way
+    text = (
+        _short_scenario(tmp_path).read_text().replace("rtol = 1e-6", "rtol = 1e-6\nmax_steps = 200")
+    )
+    f = tmp_path / "budget.toml"
+    f.write_text(text)
+    out = tmp_path / "run"
+    assert main(["run", str(f), "-o", str(out), "--quiet", "--no-plots"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "max_steps = 200" in err
+    ds = xr.load_dataset(out / "result.nc")
+    assert ds.attrs["status"] == "incomplete"
+    assert 1 <= ds.sizes["time"] < 26  # what was computed before the stop is kept

@@ -72,7 +72,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         from flighttrain.plots import descent
 
         descent.time_histories(ds, out / "time_histories.png")
-        descent.snapshots(ds, out / "snapshots.png")
+        descent.snapshots(ds, out / "snapshots.png", times=args.snapshot_times)
     if not args.quiet:
         print(format_summary(summarize(ds)))
         print(f"results in {out}/")
@@ -120,6 +120,15 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _times(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated times in s, got {text!r}"
+        ) from None
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="flighttrain", description=__doc__)
     p.add_argument("--version", action="version", version=f"flighttrain {__version__}")
@@ -128,6 +137,12 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("scenario", help="scenario TOML file or preset name")
     r.add_argument("-o", "--output", help="output directory (default out/NAME)")
     r.add_argument("--no-plots", action="store_true", help="skip the figures")
+    r.add_argument(
+        "--snapshot-times",
+        type=_times,
+        metavar="T1,T2,...",
+        help="times [s] of the x-z snapshots (default: 9 evenly spaced)",
+    )
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
     r.add_argument(
         "--overwrite", action="store_true", help="replace an existing output directory's files"

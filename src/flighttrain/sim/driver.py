@@ -149,6 +149,9 @@ def _closures(model: Model, link_f: NDArray[np.float64], watched: list[ev.Event]
 
 def _failure(model: Model, step: Advance, counters: Counters) -> str | None:
     """Why the run cannot go on after `step`, or None."""
+    budget = model.scenario.solver.max_steps
+    if counters.steps > budget or (not step.ok and "max_num_steps" in step.message):
+        return f"step budget solver.max_steps = {budget} used up at t = {step.t:.6g} s"
     if not step.ok:
         return f"integration failed at t = {step.t:.6g} s: {step.message}"
     if not np.all(np.isfinite(step.y)):
@@ -158,9 +161,6 @@ def _failure(model: Model, step: Advance, counters: Counters) -> str | None:
     z = step.y[model.layout.node_offset + 2]
     if z.min() < h_lo or z.max() > h_hi:
         return f"altitude left the atmosphere table [{h_lo:g}, {h_hi:g}] m at t = {step.t:.6g} s"
-    if counters.steps > model.scenario.solver.max_steps:
-        budget = model.scenario.solver.max_steps
-        return f"step budget solver.max_steps = {budget} used up at t = {step.t:.6g} s"
     return None
 
 
