@@ -16,7 +16,9 @@ from flighttrain.model.build import build_model
 from flighttrain.scenario.load import load_scenario
 from flighttrain.sim.driver import integrate
 
-DEFAULT = ["descent-fast", "descent-slow"]
+#: the literal 5-s case (`descent-fast-paper`, about 5 minutes and 17 M steps of
+#: slack-tether whipping, see docs/validation.md) runs only when named
+DEFAULT = ["descent-fast", "descent-slow", "descent-slow-paper"]
 
 
 def bench(name: str) -> dict[str, float | int | str]:
