@@ -74,3 +74,24 @@ def test_incomplete_run_keeps_results_and_exits_1(
     ds = xr.load_dataset(out / "result.nc")
     assert ds.attrs["status"] == "incomplete"
     assert 1 <= ds.sizes["time"] < 26  # what was computed before the stop is kept
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "expected"),
+    [
+        ('link = "riser"', 'link = "gondola"', "release.link = 'gondola': must name a tether"),
+        ("values = [0.01, 12.0]", "values = [12.0, 12.0]", "initial.velocity = 'terminal'"),
+    ],
+    ids=["release-link-is-a-body", "terminal-but-lighter-than-air"],
+)
+def test_inconsistent_input_exits_2_and_leaves_no_directory(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], old: str, new: str, expected: str
+) -> None:
+    text = preset_text("descent-slow-paper").replace(old, new, 1)
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    out = tmp_path / "never"
+    assert main(["run", str(f), "-o", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert expected in err and err.count("\n") == 0 and "Traceback" not in err
+    assert not out.exists()

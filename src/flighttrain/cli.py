@@ -14,7 +14,12 @@ from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeRemaining
 
 from flighttrain import __version__
 from flighttrain.api import simulate
-from flighttrain.results.io import OutputExistsError, prepare_output_dir, write_netcdf
+from flighttrain.results.io import (
+    OutputExistsError,
+    check_output_dir,
+    prepare_output_dir,
+    write_netcdf,
+)
 from flighttrain.results.summary import format_summary, summarize
 from flighttrain.scenario.load import (
     ScenarioError,
@@ -60,12 +65,13 @@ class _Progress:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
-    out = prepare_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
+    out = check_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
     progress = _Progress(scenario.solver.t_end, enabled=not args.quiet and sys.stderr.isatty())
     try:
         ds = simulate(scenario, progress=progress)
     finally:
         progress.close()
+    prepare_output_dir(out, args.overwrite)
     write_netcdf(ds, out / "result.nc")
     (out / "scenario.toml").write_text(str(ds.attrs["scenario_toml"]))
     if not args.no_plots:

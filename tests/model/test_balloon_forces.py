@@ -55,7 +55,8 @@ def _expected(h, v, radius, radius_rate, frac, phase):  # type: ignore[no-untype
     p, temp, rho, drho = _ambient(h)
     vol = 4.0 / 3.0 * math.pi * radius**3
     vol_rate = 4.0 * math.pi * radius**2 * radius_rate
-    m_gas = vol * (frac * p / (R_HE * temp) + (1 - frac) * p / (R_AIR * temp))
+    # the ambient gas inside has the ambient density (same p and T)
+    m_gas = vol * (frac * p / (R_HE * temp) + (1 - frac) * rho)
     m_add = 0.5 * rho * vol
     m_add_rate = 0.5 * (rho * vol_rate + vol * drho * v[2])
     area = math.pi * radius**2
@@ -66,6 +67,8 @@ def _expected(h, v, radius, radius_rate, frac, phase):  # type: ignore[no-untype
     n = np.array([1.0, 0.0, 0.0]) - u[0] * u
     force += 0.5 * rho * speed**2 * 0.3 * area * math.sin(phase) * n / np.linalg.norm(n)
     force += -m_add_rate * v
+    # ambient air drawn in at rest (no wind) and brought to v: -(1 - a) rho dV/dt v
+    force += -(1 - frac) * rho * vol_rate * v
     return force / (7.0 + m_gas + m_add)
 
 
@@ -102,3 +105,25 @@ def test_gas_mass_table_volume() -> None:
     radius = (3 * vol / (4 * math.pi)) ** (1 / 3)
     # 1e-7: log-linear table interpolation of p and T
     assert balloon_radius(model, np.array([5.0]), y)[0] == pytest.approx(radius, rel=1e-7)
+
+
+@pytest.mark.parametrize("frac", [1e-3, 0.2, 1.0])
+def test_static_lift_is_lift_gas_only(frac: float) -> None:
+    # at rest, after inflation: buoyancy minus gas and envelope weight is the lift of the
+    # lift-gas share alone, a V (rho_air - rho_He) g - m_env g; the ambient share is
+    # exactly neutral (Archimedes)
+    infl = {"kind": "radius", "times": [0.0], "values": [12.0]}
+    sc = _balloon_only(infl, frac)
+    sc["initial"]["velocity"] = [0.0, 0.0, 0.0]
+    model = build_model(parse_scenario(sc))
+    y = np.array([0.0, 0.0, 1000.0, 0.0, 0.0, 0.0, 0.0])
+    ydot = np.zeros(7)
+    rhs(50.0, y, ydot, *model.args())
+    p, temp, rho, _ = _ambient(1000.0)
+    vol = 4.0 / 3.0 * math.pi * 12.0**3
+    m_gas = vol * (frac * p / (R_HE * temp) + (1 - frac) * rho)
+    net = frac * vol * (rho - p / (R_HE * temp)) * G - 7.0 * G
+    m_total = 7.0 + m_gas + 0.5 * rho * vol
+    # 1e-9 of the buoyancy: the 5-m table reproduces ambiance to ~1e-8 relative in rho,
+    # but the same table value enters buoyancy and the ambient share, which cancel exactly
+    assert ydot[5] * m_total == pytest.approx(net, abs=1e-9 * rho * vol * G + 1e-8 * abs(net))

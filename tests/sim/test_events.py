@@ -12,6 +12,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import flighttrain
+from conftest import anchor, scenario_dict, tether
 from flighttrain.model.build import Model, build_model
 from flighttrain.model.forces import rhs
 from flighttrain.results.dataset import build_dataset
@@ -178,3 +179,41 @@ def test_failed_run_is_incomplete_with_samples_so_far(
     np.testing.assert_allclose(
         ds.node_position.values, full.node_position.values[: len(t)], rtol=1e-12
     )
+
+
+@pytest.mark.parametrize(
+    ("length", "rate"),
+    [(1.0, 50.0), (0.5, 4.0), (0.75, 4.0)],
+    ids=["1m-50Hz", "0.5m-4Hz", "0.75m-4Hz"],
+)
+def test_event_on_an_output_time_keeps_the_grid(length: float, rate: float) -> None:
+    # the top anchor comes down at 1 m/s onto the bottom one: they meet at t = L exactly,
+    # which here is a sample time; the run must go on and keep every sample of the grid
+    train = [anchor("bot"), tether("tether", length, 1, 1e-3, 1e4), anchor("top", (0, 0, -1.0))]
+    release = {"link": "tether", "balloon": "bot", "parachute": "top", "on_slack": False}
+    sc = parse_scenario(
+        scenario_dict(train, altitude=1000.0, t_end=2.0, output_rate=rate, release=release)
+    )
+    run = integrate(build_model(sc))
+    assert run.complete, run.message
+    assert [e.name for e in run.events] == ["release_altitude"]
+    assert run.events[0].time == pytest.approx(length, abs=1e-9)  # z_top - z_bot = L - t
+    np.testing.assert_allclose(run.t, np.arange(int(2 * rate) + 1) / rate, atol=1e-9)
+    # the sample at the event time is the post-event state: link already cut
+    k = int(np.argmin(np.abs(run.t - length)))
+    assert not run.link_active[k, 0] and run.link_active[k - 1, 0]
+
+
+def test_step_count_does_not_depend_on_output_rate() -> None:
+    # the same integration sampled 1000x more often takes the same internal steps; CVODE
+    # needs at least one rhs evaluation per step, so steps <= rhs evaluations
+    counts = {}
+    for rate in (1.0, 1000.0):
+        sc = load_scenario("descent-slow")
+        solver = sc.solver.model_copy(update={"output_rate": rate, "t_end": 50.0})
+        run = integrate(build_model(sc.model_copy(update={"solver": solver})))
+        assert run.counters.steps <= run.counters.rhs_evaluations
+        counts[rate] = run.counters.steps
+    # 10 %: output times perturb CVODE's step sequence slightly (measured 5 %), while the
+    # old count (one per root-function call) grew 2.5x from 1 Hz to 1 kHz
+    assert abs(counts[1000.0] - counts[1.0]) < 0.1 * counts[1.0], counts

@@ -278,9 +278,19 @@ def test_slack_tether_carries_no_compression(segments: int, zeta: float) -> None
     tension = ds.link_tension.values
     slack = _link_lengths(ds) < length / segments
     assert slack.mean() > 0.3 and tension.max() > 5 * m * G0  # both regimes were visited
-    assert tension.min() >= 0.0  # unilateral: never a push, not even round-off
-    # a shorter-than-l0 line holds nothing, even while extending fast with damping on
-    assert np.all(tension[slack] == 0.0)
+    # the published tensions follow the paper's law, evaluated here from node states:
+    # T = max(0, EA eps + C eps_dot) while l > l0, else 0 (a slack line holds nothing,
+    # even while extending fast with damping on), with C = 2 zeta sqrt(k m) l0
+    l0 = length / segments
+    pos, vel = ds.node_position.values, ds.node_velocity.values
+    d = np.diff(pos, axis=1)
+    lengths = np.linalg.norm(d, axis=-1)
+    rate = np.einsum("tlk,tlk->tl", d / lengths[..., None], np.diff(vel, axis=1))
+    c = 2 * zeta * math.sqrt(ea / l0 * rho_l * l0) * l0
+    law = np.where(lengths > l0, np.maximum(0.0, ea * (lengths - l0) / l0 + c * rate / l0), 0.0)
+    # 1e-9 N: round-off of the strain of a 1e4-N/m line (tension up to ~100 N)
+    np.testing.assert_allclose(tension, law, rtol=1e-9, atol=1e-9)
+    assert (law[~slack] > 0.0).any()  # the taut regime was visited too
     # and the force the model integrates agrees: with its line slack the bob is in free fall
     model = build_model(sc)
     y = np.concatenate([ds.node_position.values, ds.node_velocity.values], axis=-1)

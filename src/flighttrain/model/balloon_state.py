@@ -6,7 +6,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flighttrain.model.layout import (
-    A_RAMB,
     B_CA,
     B_ENV,
     B_FRAC,
@@ -32,19 +31,27 @@ def balloon_properties(
     bf: NDArray[np.float64],
     infl: NDArray[np.float64],
     atm: NDArray[np.float64],
-) -> tuple[float, float, float, float, float, float, float, float]:
+) -> tuple[float, float, float, float, float, float, float, float, float]:
     """(radius [m], volume [m^3], dV/dt [m^3/s], inertial mass [kg], gravitating mass [kg],
-    added mass [kg], d(added mass)/dt [kg/s], rho_ambient [kg/m^3]) of one balloon.
+    added mass [kg], d(added mass)/dt [kg/s], rho_ambient [kg/m^3], ambient-gas intake
+    [kg/s]) of one balloon.
 
     Radius table: V = (4/3) pi R(t)^3. Gas-mass table: the lift gas of mass m(t) fills the
     fraction a of V at its local density, V = m / (a rho_lift(h)) (Sec. V.A). The
     added-mass rate d(C_a rho V)/dt = C_a (rho dV/dt + V drho/dh vz) enters the force
     -d/dt(m_a (v - U)) (Ohl, Tijink & Prosperetti 2003, JFM 482).
+
+    The ambient gas inside is the ambient density scaled to the gas temperature, so an
+    envelope of ambient gas at ambient temperature is exactly neutral. While the volume
+    grows, its ambient fraction (1 - a) is drawn from the surrounding air: the intake
+    (1 - a) rho_amb,gas max(dV/dt, 0) arrives at the wind velocity and must be brought to
+    the balloon's (momentum balance of a variable-mass body); the lift gas comes from
+    the inflation system, which moves with the train, and brings no momentum flux.
     """
     temp, p, rho, dtemp, dlnp, dlnr, _ = atmosphere(atm, h)
     t_gas = temp + bf[B_SUPERHEAT]
     rho_lift = gas_density(p, bf[B_RLIFT], t_gas)
-    rho_amb_gas = gas_density(p, atm[A_RAMB], t_gas)
+    rho_amb_gas = rho * temp / t_gas  # ambient gas at p and T_gas: rho T = p / R
     value, slope = piecewise_linear(infl, bi[BI_TAB0], bi[BI_TABN], t)
     frac = bf[B_FRAC]
     if bi[BI_KIND] == INFLATION_RADIUS:
@@ -61,4 +68,5 @@ def balloon_properties(
     m_add = added_mass(rho, volume, bf[B_CA])
     m_add_rate = bf[B_CA] * (rho * volume_rate + volume * rho * dlnr * vz)
     m_grav = bf[B_ENV] + m_gas
-    return radius, volume, volume_rate, m_grav + m_add, m_grav, m_add, m_add_rate, rho
+    intake = (1.0 - frac) * rho_amb_gas * volume_rate if volume_rate > 0.0 else 0.0
+    return radius, volume, volume_rate, m_grav + m_add, m_grav, m_add, m_add_rate, rho, intake

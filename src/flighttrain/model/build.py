@@ -16,7 +16,6 @@ from numpy.typing import NDArray
 from flighttrain.constants import MOLAR_MASS, specific_gas_constant
 from flighttrain.environment import AtmosphereTable, get_environment
 from flighttrain.model import layout as lay
-from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.physics.tether import damping_from_ratio
 from flighttrain.scenario.schema import Anchor, Balloon, Parachute, PointMass, Scenario, Tether
 
@@ -182,6 +181,7 @@ def build_model(scenario: Scenario) -> Model:
         bal_f[b, lay.B_AX : lay.B_AZ + 1] = axis
         bal_f[b, lay.B_SUPERHEAT] = bal.superheat
 
+    wind = np.zeros((1, 4))  # still air; the wind issue fills it and adds its knots to breakpoints
     env = get_environment(scenario.environment)
     table = AtmosphereTable.from_environment(env, env.h_min, env.h_max)
     infl = np.array(infl_rows, dtype=float).reshape(-1, 2)
@@ -197,21 +197,10 @@ def build_model(scenario: Scenario) -> Model:
         bal_f=bal_f,
         infl=infl,
         atm=table.as_array(),
-        wind=np.zeros((1, 4)),
+        wind=wind,
         node_names=node_names,
         link_names=link_names,
         item_nodes=item_nodes,
         item_links=item_links,
         breakpoints=sorted(t for t in breakpoints if 0.0 < t < scenario.solver.t_end),
     )
-
-
-def balloon_size(model: Model, t: float, y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Radius [m] of every balloon at state y, time t."""
-    out = np.zeros(len(model.bal_i))
-    for b in range(len(model.bal_i)):
-        o = model.layout.node_offset[model.bal_i[b, lay.BI_NODE]]
-        out[b] = balloon_properties(
-            t, y[o + 2], y[o + 5], model.bal_i[b], model.bal_f[b], model.infl, model.atm
-        )[0]
-    return out

@@ -62,6 +62,19 @@ def link_geometry(
 
 
 @jit
+def link_tension_applied(
+    y: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    j: int,
+) -> float:
+    """Tension of link j as the model applies it (unilateral, 0 while l <= l0) [N]."""
+    _, _, _, length, rate = link_geometry(y, node_off, link_i[j, LI_LOWER], link_i[j, LI_UPPER])
+    return tension(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
+
+
+@jit
 def link_tension_raw(
     y: NDArray[np.float64],
     node_off: NDArray[np.int64],
@@ -113,7 +126,7 @@ def assemble(
     for b in range(bal_i.shape[0]):
         i = bal_i[b, BI_NODE]
         o = node_off[i]
-        radius, volume, _, m_in, m_grav, m_add, m_add_rate, rho = balloon_properties(
+        radius, volume, _, m_in, m_grav, _, m_add_rate, rho, intake = balloon_properties(
             t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
         )
         _, _, _, _, _, _, g = atmosphere(atm, y[o + 2])
@@ -138,9 +151,11 @@ def assemble(
                 )
                 sx, sy, sz = f * nx / nn, f * ny / nn, f * nz / nn
         phase_rate[b] = 2.0 * math.pi * shedding_frequency(speed, 2.0 * radius, bal_f[b, B_SR])
-        force[i, 0] += fx + sx - m_add_rate * vx
-        force[i, 1] += fy + sy - m_add_rate * vy
-        force[i, 2] += fz + sz - m_add_rate * vz + buoyancy(rho, volume, g) - m_grav * g
+        # the added-mass rate and the ambient-gas intake both act as -mdot (v - U)
+        mdot = m_add_rate + intake
+        force[i, 0] += fx + sx - mdot * vx
+        force[i, 1] += fy + sy - mdot * vy
+        force[i, 2] += fz + sz - mdot * vz + buoyancy(rho, volume, g) - m_grav * g
         mass[i] += m_in
     # links: unilateral viscoelastic tension (paper after Eq. 3) and cross-flow drag
     for j in range(link_i.shape[0]):

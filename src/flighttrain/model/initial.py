@@ -9,6 +9,7 @@ from scipy.optimize import brentq
 from flighttrain.model.build import Model
 from flighttrain.model.forces import assemble
 from flighttrain.model.layout import L_L0, LI_UPPER
+from flighttrain.scenario.load import ScenarioError
 from flighttrain.scenario.schema import Anchor
 
 
@@ -50,15 +51,18 @@ def terminal_descent_speed(model: Model) -> float:
     """Speed [m/s] at which drag balances net weight (sum of vertical forces zero)."""
     f0 = net_vertical_force(model, 0.0)
     if f0 >= 0.0:
-        raise ValueError(
-            f"initial.velocity = 'terminal' needs a train heavier than its buoyancy "
-            f"(net vertical force at rest is {f0:.3g} N upward)"
+        raise ScenarioError(
+            f"initial.velocity = 'terminal': the train is lighter than air at the start "
+            f"(net force at rest {f0:.3g} N upward); give a velocity vector instead"
         )
     hi = 1.0
     while net_vertical_force(model, hi) < 0.0:
         hi *= 2.0
         if hi > 1e5:
-            raise ValueError("initial.velocity = 'terminal' needs some drag in the train")
+            raise ScenarioError(
+                "initial.velocity = 'terminal': the train has no drag to balance its weight; "
+                "give a velocity vector instead"
+            )
     return float(brentq(lambda v: net_vertical_force(model, v), 0.0, hi, xtol=1e-12, rtol=1e-12))
 
 

@@ -2,8 +2,9 @@
 
 Exact for the tether tension (the stiff part) and for quadratic drag in velocity; the
 slow dependences (density on altitude, added-mass rate, tether cross-flow drag, the
-shedding force) are left out. The integrator uses the Jacobian only inside its Newton
-iteration, so leaving them out costs at most an extra iteration, never accuracy;
+shedding force, the balloon's d(mdot)/dv_z) are left out. The integrator uses the
+Jacobian only inside its Newton iteration, so leaving them out can cost iterations or a
+step retry, never accuracy;
 tests/model/test_jacobian.py checks the tether blocks against finite differences.
 """
 
@@ -78,7 +79,7 @@ def jacobian(
     for b in range(bal_i.shape[0]):
         i = bal_i[b, BI_NODE]
         o = node_off[i]
-        radius, _, _, m_in, _, _, _, rho = balloon_properties(
+        radius, _, _, m_in, _, _, _, rho, _ = balloon_properties(
             t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
         )
         inv_mass[i] += m_in

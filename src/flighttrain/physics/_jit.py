@@ -3,7 +3,8 @@
 Numba's on-disk cache checks only the source file of the function it caches, not the
 files of the functions it calls, so a changed force law in `physics/` would leave a
 stale `model.forces.rhs` in the cache. The cache directory is therefore keyed by a hash
-of the whole package's source: any edit starts a fresh cache (one compile, about 10 s).
+of the source of the subpackages with compiled code: any edit there starts a fresh cache
+(one compile, about 5 s).
 It lives under $NUMBA_CACHE_DIR if set, else ~/.cache/flighttrain (XDG_CACHE_HOME).
 """
 
@@ -18,10 +19,14 @@ import numba
 F = TypeVar("F", bound=Callable[..., Any])
 
 
+#: the subpackages that hold compiled code (and everything it calls)
+_COMPILED = ("physics", "model", "sim")
+
+
 def _source_hash() -> str:
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
+    for path in sorted(p for sub in _COMPILED for p in (root / sub).rglob("*.py")):
         h.update(path.relative_to(root).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]

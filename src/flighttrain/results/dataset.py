@@ -23,6 +23,7 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
     angle, planar = diag.swing_angles(model, y)
     tensions = diag.link_tensions(model, y, run.link_active)
     names = [e.name for e in run.events]
+    top = diag.swing_top_node(model)
     ds = xr.Dataset(
         data_vars={
             "node_position": _var(
@@ -87,4 +88,5 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "Conventions": "CF-1.8",
         },
     )
+    ds.swing_angle_deg.attrs["line_nodes"] = np.array([0, top], dtype=np.int32)
     return ds

@@ -46,6 +46,11 @@ def balloon_radius(
     )
 
 
+def swing_top_node(model: Model) -> int:
+    """Node at the top of the swing line: the balloon, else the top body."""
+    return int(model.bal_i[0, lay.BI_NODE]) if len(model.bal_i) else model.n_nodes - 1
+
+
 def swing_angles(
     model: Model, y: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -55,7 +60,7 @@ def swing_angles(
     Returns (angle from the vertical, 0..180; signed angle in the x-z plane, positive
     when the gondola is displaced toward +x below the balloon).
     """
-    top = int(model.bal_i[0, lay.BI_NODE]) if len(model.bal_i) else model.n_nodes - 1
+    top = swing_top_node(model)
     pos = model.layout.positions(y)
     d = pos[:, top] - pos[:, 0]
     # atan2 keeps full precision near 0 deg, where arccos(cos) loses half the digits

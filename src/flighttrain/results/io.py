@@ -9,14 +9,21 @@ class OutputExistsError(FileExistsError):
     """The output directory already holds results."""
 
 
-def prepare_output_dir(path: Path, overwrite: bool) -> Path:
-    """Create `path`; refuse (one-line error) if it already holds a result and not `overwrite`."""
+def check_output_dir(path: Path, overwrite: bool) -> Path:
+    """Refuse (one-line error) a non-empty `path` unless `overwrite`; create nothing yet."""
+    if path.exists() and not path.is_dir():
+        raise OutputExistsError(f"output: {str(path)!r} exists and is not a directory")
     if path.exists() and any(path.iterdir()) and not overwrite:
         raise OutputExistsError(
             f"output: {str(path)!r} already exists and is not empty; "
             "choose another -o or pass --overwrite"
         )
-    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def prepare_output_dir(path: Path, overwrite: bool) -> Path:
+    """`check_output_dir`, then create the directory."""
+    check_output_dir(path, overwrite).mkdir(parents=True, exist_ok=True)
     return path
 
 

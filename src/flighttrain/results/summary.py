@@ -15,7 +15,9 @@ class Summary:
     events: list[tuple[str, float]]
     peak_tension: dict[str, tuple[float, float]]  #: tether -> (peak [N], time [s])
     max_swing_deg: float
-    residual_swing_deg: float  #: max swing over the last quarter of the run
+    #: amplitude over the last quarter of the run: the largest angle between the
+    #: gondola-balloon line and its mean direction there (a steady lean is not swing)
+    residual_swing_deg: float
     residual_window: tuple[float, float]
     wall_time_s: float
     steps: int
@@ -35,6 +37,12 @@ def summarize(ds: xr.Dataset) -> Summary:
     swing = ds.swing_angle_deg.values
     t0 = t[0] + 0.75 * (t[-1] - t[0])
     late = t >= t0
+    lo, hi = (int(n) for n in ds.swing_angle_deg.attrs["line_nodes"])
+    line = ds.node_position.values[late, hi] - ds.node_position.values[late, lo]
+    line /= np.linalg.norm(line, axis=-1, keepdims=True)
+    mean = line.mean(axis=0)
+    mean /= np.linalg.norm(mean)
+    about_mean = np.degrees(np.arctan2(np.linalg.norm(np.cross(line, mean), axis=-1), line @ mean))
     events = [
         (str(n), float(tv))
         for n, tv in zip(ds.event_name.values, ds.event_time.values, strict=True)
@@ -45,7 +53,7 @@ def summarize(ds: xr.Dataset) -> Summary:
         events=events,
         peak_tension=peaks,
         max_swing_deg=float(np.nanmax(swing)),
-        residual_swing_deg=float(np.nanmax(swing[late])),
+        residual_swing_deg=float(np.nanmax(about_mean)),
         residual_window=(float(t0), float(t[-1])),
         wall_time_s=float(ds.attrs.get("wall_time_s", 0.0)),
         steps=int(ds.attrs.get("steps", 0)),
@@ -62,7 +70,8 @@ def format_summary(s: Summary) -> str:
     lines.append(f"max swing               {s.max_swing_deg:8.2f} deg")
     lo, hi = s.residual_window
     lines.append(
-        f"residual swing          {s.residual_swing_deg:8.2f} deg (max over {lo:.0f}-{hi:.0f} s)"
+        f"residual swing          {s.residual_swing_deg:8.2f} deg "
+        f"(amplitude about the mean line, {lo:.0f}-{hi:.0f} s)"
     )
     lines.append(f"wall time {s.wall_time_s:.2f} s, {s.steps} steps")
     return "\n".join(lines)

@@ -117,6 +117,8 @@ class Tether(_Strict):
     drag_coefficient: NonNegative = 1.2  #: cylinder C_D (MODEL.md sec. 4)
 
 
+BODY_TYPES = (PointMass, Balloon, Parachute, Anchor)
+
 TrainItem = Annotated[
     PointMass | Balloon | Parachute | Anchor | Tether, Field(discriminator="type")
 ]
@@ -183,10 +185,15 @@ class Scenario(_Strict):
         if dup:
             raise ValueError(f"train: names must be unique, repeated: {sorted(dup)}")
         if self.release is not None:
-            for field in ("link", "balloon", "parachute"):
+            kinds = {it.name: it for it in items}
+            wanted = {"link": (Tether,), "balloon": BODY_TYPES, "parachute": BODY_TYPES}
+            for field, types in wanted.items():
                 value = getattr(self.release, field)
                 if value not in names:
                     raise ValueError(f"release.{field} = {value!r}: names no item of train")
+                if not isinstance(kinds[value], types):
+                    what = "tether" if field == "link" else "body"
+                    raise ValueError(f"release.{field} = {value!r}: must name a {what}")
         if sum(isinstance(it, Balloon) for it in items) > 1:
             raise ValueError("train: at most one balloon is supported")
         return self

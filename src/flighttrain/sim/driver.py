@@ -112,7 +112,11 @@ def _watched(model: Model, rel: _Release | None) -> list[ev.Event]:
     if rel.on_slack and not rel.armed:
         out.append(
             ev.Event(
-                "release_armed", ev.LINK_TENSION, a=rel.link, value=rel.arm_tension, direction=1
+                "release_armed",
+                ev.LINK_TENSION_APPLIED,
+                a=rel.link,
+                value=rel.arm_tension,
+                direction=1,
             )
         )
     if rel.on_slack and rel.armed:
@@ -205,6 +209,18 @@ def integrate(
     k_out = 1
     stops = [*model.breakpoints, t_end]
     running = True
+
+    def store_due() -> None:
+        """Store the current state as every output sample due at or before t."""
+        nonlocal k_out
+        while k_out < n_out and t_grid[k_out] <= t + 1e-12:
+            ts.append(t)
+            ys.append(y.copy())
+            actives.append(link_f[:, lay.L_ACTIVE] != 0.0)
+            k_out += 1
+            if progress is not None:
+                progress(t)
+
     try:
         while running and t < t_end:
             watched = _watched(model, rel)
@@ -213,6 +229,8 @@ def integrate(
             seg = Segment(fun, jac, t, y, tol, bands, events, directions, run.counters)
             t_stop = next(s for s in stops if s > t)
             while True:
+                # an event that fell on an output time: that sample is the post-event state
+                store_due()
                 target = min(t_grid[k_out], t_stop) if k_out < n_out else t_stop
                 step = seg.advance(target, t_stop)
                 why = _failure(model, step, run.counters)
@@ -220,14 +238,9 @@ def integrate(
                     run.complete, run.message, running = False, why, False
                     break
                 t, y = step.t, step.y
-                if k_out < n_out and t >= t_grid[k_out] - 1e-12 and step.event is None:
-                    ts.append(t)
-                    ys.append(y.copy())
-                    actives.append(link_f[:, lay.L_ACTIVE] != 0.0)
-                    k_out += 1
-                    if progress is not None:
-                        progress(t)
-                if step.event is not None:
+                if step.event is None:
+                    store_due()
+                else:
                     name = watched[step.event].name
                     run.events.append(EventRecord(t, name, _REASONS[name]))
                     link_f = _apply_event(rel, name, link_f)
@@ -236,6 +249,8 @@ def integrate(
                     break
                 if t >= t_stop:
                     break
+        if running:
+            store_due()  # an event at t_end itself leaves its sample to here
     except KeyboardInterrupt:
         run.complete, run.message = False, f"interrupted by the user at t = {t:.6g} s"
     run.t = np.array(ts)

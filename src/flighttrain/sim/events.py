@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model.forces import link_tension_raw
+from flighttrain.model.forces import link_tension_applied, link_tension_raw
 from flighttrain.physics._jit import jit
 
 #: g = z[a] - z[b]: node a comes down to (or b up to) the same altitude
@@ -18,6 +18,8 @@ ALTITUDE_DIFFERENCE = 0
 LINK_TENSION = 1
 #: g = z[a] - value [m]
 ALTITUDE = 2
+#: g = tension of link a as the model applies it (0 while l <= l0) minus value [N]
+LINK_TENSION_APPLIED = 3
 
 
 @dataclass(frozen=True)
@@ -56,5 +58,7 @@ def event_values(
             out[k] = y[node_off[ints[k, 1]] + 2] - y[node_off[ints[k, 2]] + 2]
         elif kind == LINK_TENSION:
             out[k] = link_tension_raw(y, node_off, link_i, link_f, ints[k, 1]) - vals[k]
+        elif kind == LINK_TENSION_APPLIED:
+            out[k] = link_tension_applied(y, node_off, link_i, link_f, ints[k, 1]) - vals[k]
         else:
             out[k] = y[node_off[ints[k, 1]] + 2] - vals[k]

@@ -26,8 +26,10 @@ class Counters:
 
     rhs_evaluations: int = 0
     jacobian_evaluations: int = 0
-    #: CVODE checks its root functions once per internal step and a few times more while
-    #: locating a root, so this count is the step count to within a few per event.
+    #: Internal steps, counted from CVODE's root-function calls: it evaluates them once at
+    #: the end of every step, at every requested output time inside a step (not counted
+    #: here: those calls come at exactly the requested time) and a few times while
+    #: locating a root (counted: a few per event).
     steps: int = 0
     segments: int = 0
 
@@ -69,11 +71,14 @@ class Segment:
         counters: Counters,
     ) -> None:
         self._counters = counters
-        self._rhs_base = 0
-        self._jac_base = 0
+        self._target = t0
+        self._t_stop = t0
 
         def counted_events(t: float, y: NDArray[np.float64], out: NDArray[np.float64]) -> None:
-            counters.steps += 1
+            # a call at exactly the requested output time is CVODE's interpolated check,
+            # unless that time is also the stop time, where a real step ends
+            if t != self._target or t == self._t_stop:
+                counters.steps += 1
             events(t, y, out)
 
         n_events = len(directions)
@@ -100,6 +105,8 @@ class Segment:
 
     def advance(self, t: float, t_stop: float) -> Advance:
         """Integrate to t (never past t_stop), stopping early at an event or a failure."""
+        self._target = t
+        self._t_stop = t_stop
         r = self._solver.step(t, method="normal", tstop=t_stop)
         dn = (r.nfev - self._seen[0], r.njev - self._seen[1])
         self._seen = (r.nfev, r.njev)
