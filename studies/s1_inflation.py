@@ -1,10 +1,14 @@
 """S1 study: residual gondola swing for fast vs slow inflation, paper-literal and presets.
 
 Run: `.venv/bin/python studies/s1_inflation.py` (about 10 minutes: the literal 5-s case
-goes into slack-tether whipping and needs about 19 million steps). Writes
+goes into slack-tether whipping and needs about 17 million steps). Writes
 studies/results/s1_inflation.json and docs/figures/s1-inflation.png; docs/validation.md
 quotes the numbers. Besides the four presets it runs the literal case with 20-s and
 50-s inflation, to show where the whipping response begins.
+
+`--spread` instead runs the literal 5-s case at rtol 1e-5 and 1e-7 (about 15 minutes)
+into studies/results/s1_inflation_spread.json: that response is chaotic, so its
+numbers are one realisation each and the spread says how far to trust them.
 """
 
 import json
@@ -59,6 +63,31 @@ def row(ds: xr.Dataset) -> dict[str, Any]:
     }
 
 
+def _print(name: str, r: dict[str, Any]) -> None:
+    print(
+        f"{name:<26} {r['status']:<10} cut {r['release_events']} "
+        f"max {r['max_swing_deg']:7.2f} residual {r['residual_swing_deg']:7.2f} deg, "
+        f"slack samples {r['slack_samples_lower_tether']}, "
+        f"wall {r['wall_time_s']:6.1f} s, {r['steps']} steps",
+        flush=True,
+    )
+
+
+def spread() -> int:
+    """The literal 5-s case at other tolerances."""
+    rows: dict[str, Any] = {}
+    base = flighttrain.load_scenario("descent-fast-paper")
+    for rtol in (1e-5, 1e-7):
+        solver = base.solver.model_copy(update={"rtol": rtol})
+        sc = base.model_copy(update={"solver": solver, "name": f"descent-fast-paper-rtol{rtol:g}"})
+        r = rows[sc.name] = row(flighttrain.simulate(sc))
+        _print(sc.name, r)
+    out = HERE / "results" / "s1_inflation_spread.json"
+    out.write_text(json.dumps(rows, indent=2))
+    print(f"saved {out}")
+    return 0
+
+
 def main() -> int:
     """Run the cases, print the table and save it with a figure."""
     rows: dict[str, Any] = {}
@@ -69,14 +98,8 @@ def main() -> int:
     for sc in runs:
         ds = flighttrain.simulate(sc)
         datasets[sc.name] = ds
-        r = rows[sc.name] = row(ds)
-        print(
-            f"{sc.name:<26} {r['status']:<10} cut {r['release_events']} "
-            f"max {r['max_swing_deg']:7.2f} residual {r['residual_swing_deg']:7.2f} deg, "
-            f"slack samples {r['slack_samples_lower_tether']}, "
-            f"wall {r['wall_time_s']:6.1f} s, {r['steps']} steps",
-            flush=True,
-        )
+        _print(sc.name, row(ds))
+        rows[sc.name] = row(ds)
     for label, (fast, slow) in PAIRS.items():
         ratio = rows[slow]["residual_swing_deg"] / rows[fast]["residual_swing_deg"]
         rows[f"{label}: residual slow/fast"] = ratio
@@ -92,4 +115,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(spread() if "--spread" in sys.argv[1:] else main())
