@@ -62,29 +62,21 @@ def link_geometry(
 
 
 @jit
-def link_tension_applied(
+def link_tension(
     y: NDArray[np.float64],
     node_off: NDArray[np.int64],
     link_i: NDArray[np.int64],
     link_f: NDArray[np.float64],
     j: int,
+    applied: bool,
 ) -> float:
-    """Tension of link j as the model applies it (unilateral, 0 while l <= l0) [N]."""
+    """Tension of link j [N]: as the model applies it (unilateral, 0 while l <= l0) if
+    `applied`, else the signed K eps + C eps_dot (for events: negative = would push)."""
     _, _, _, length, rate = link_geometry(y, node_off, link_i[j, LI_LOWER], link_i[j, LI_UPPER])
-    return tension(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
-
-
-@jit
-def link_tension_raw(
-    y: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    j: int,
-) -> float:
-    """Signed K eps + C eps_dot of link j [N] (for events: positive = loaded)."""
-    _, _, _, length, rate = link_geometry(y, node_off, link_i[j, LI_LOWER], link_i[j, LI_UPPER])
-    return tension_raw(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
+    l0, ea, damp = link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP]
+    if applied:
+        return tension(length, rate, l0, ea, damp)
+    return tension_raw(length, rate, l0, ea, damp)
 
 
 @jit

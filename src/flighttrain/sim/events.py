@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model.forces import link_tension_applied, link_tension_raw
+from flighttrain.model.forces import link_tension
 from flighttrain.physics._jit import jit
 
 #: g = z[a] - z[b]: node a comes down to (or b up to) the same altitude
@@ -56,9 +56,8 @@ def event_values(
         kind = ints[k, 0]
         if kind == ALTITUDE_DIFFERENCE:
             out[k] = y[node_off[ints[k, 1]] + 2] - y[node_off[ints[k, 2]] + 2]
-        elif kind == LINK_TENSION:
-            out[k] = link_tension_raw(y, node_off, link_i, link_f, ints[k, 1]) - vals[k]
-        elif kind == LINK_TENSION_APPLIED:
-            out[k] = link_tension_applied(y, node_off, link_i, link_f, ints[k, 1]) - vals[k]
+        elif kind == LINK_TENSION or kind == LINK_TENSION_APPLIED:
+            applied = kind == LINK_TENSION_APPLIED
+            out[k] = link_tension(y, node_off, link_i, link_f, ints[k, 1], applied) - vals[k]
         else:
             out[k] = y[node_off[ints[k, 1]] + 2] - vals[k]
