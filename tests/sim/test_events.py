@@ -217,3 +217,14 @@ def test_step_count_does_not_depend_on_output_rate() -> None:
     # 10 %: output times perturb CVODE's step sequence slightly (measured 5 %), while the
     # old count (one per root-function call) grew 2.5x from 1 Hz to 1 kHz
     assert abs(counts[1000.0] - counts[1.0]) < 0.1 * counts[1.0], counts
+
+
+def test_event_state_is_where_the_event_condition_holds() -> None:
+    # release on altitude: at the stored event state balloon and parachute are level
+    sc = _preset(3.0, on_slack=False)
+    ds = flighttrain.simulate(sc)
+    k = list(ds.event_name.values).index("release_altitude")
+    names = list(ds.node_name.values)
+    z = ds.event_node_position.isel(event=k).sel(axis="z").values
+    # 2 mm, as for the located event time above: the root finder's tolerance on g
+    assert abs(z[names.index("parachute")] - z[names.index("balloon")]) < 2e-3

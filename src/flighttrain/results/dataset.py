@@ -57,6 +57,12 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "event_time": _var(
                 ("event",), np.array([e.time for e in run.events]), "s", "event time"
             ),
+            "event_node_position": _var(
+                ("event", "node", "axis"),
+                model.layout.positions(np.array([e.y for e in run.events]).reshape(-1, y.shape[1])),
+                "m",
+                "node positions at each event, located by the root finder",
+            ),
             "event_reason": xr.Variable(
                 ("event",),
                 np.array([e.reason for e in run.events], dtype=str),

@@ -27,6 +27,7 @@ class EventRecord:
     time: float
     name: str
     reason: str
+    y: NDArray[np.float64]  #: the state at the event (located by the root finder)
 
 
 @dataclass
@@ -242,7 +243,7 @@ def integrate(
                     store_due()
                 else:
                     name = watched[step.event].name
-                    run.events.append(EventRecord(t, name, _REASONS[name]))
+                    run.events.append(EventRecord(t, name, _REASONS[name], y.copy()))
                     link_f = _apply_event(rel, name, link_f)
                     if name == "ground_contact":
                         run.message, running = f"ground contact at t = {t:.6g} s", False
