@@ -17,7 +17,15 @@ from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
 from flighttrain.model.jacobian import jacobian
 from flighttrain.sim import events as ev
-from flighttrain.sim.integrator import Advance, Counters, Segment, Tolerances
+from flighttrain.sim.integrator import (
+    Advance,
+    Counters,
+    EventFn,
+    JacFn,
+    RhsFn,
+    Segment,
+    Tolerances,
+)
 
 
 @dataclass
@@ -126,14 +134,17 @@ def _watched(model: Model, rel: _Release | None) -> list[ev.Event]:
 
 
 _REASONS = {
-    "ground_contact": "lowest body reached the ground altitude",
+    "ground_contact": "bottom body reached the ground altitude",
     "release_altitude": "balloon altitude reached the parachute's; link cut",
     "release_armed": "release link loaded: slack test armed",
     "release_slack": "release link tension turned negative after loading; link cut",
 }
 
 
-def _closures(model: Model, link_f: NDArray[np.float64], watched: list[ev.Event]):  # type: ignore[no-untyped-def]
+def _closures(
+    model: Model, link_f: NDArray[np.float64], watched: list[ev.Event]
+) -> tuple[RhsFn, JacFn, EventFn]:
+    """The three callables CVODE calls, bound to this segment's model arguments."""
     a = model.args(link_f)
     nf, no, li, lf, bi, bf, inf, atm, wnd, wk = a
     ints, vals = ev.event_table(watched)
