@@ -31,10 +31,10 @@ def balloon_properties(
     bf: NDArray[np.float64],
     infl: NDArray[np.float64],
     atm: NDArray[np.float64],
-) -> tuple[float, float, float, float, float, float, float, float, float]:
+) -> tuple[float, float, float, float, float, float, float, float, float, float]:
     """(radius [m], volume [m^3], dV/dt [m^3/s], inertial mass [kg], gravitating mass [kg],
     added mass [kg], d(added mass)/dt [kg/s], rho_ambient [kg/m^3], ambient-gas intake
-    [kg/s]) of one balloon.
+    [kg/s], g [m/s^2]) of one balloon.
 
     Radius table: V = (4/3) pi R(t)^3. Gas-mass table: the lift gas of mass m(t) fills the
     fraction a of V at its local density, V = m / (a rho_lift(h)) (Sec. V.A). The
@@ -48,7 +48,7 @@ def balloon_properties(
     the balloon's (momentum balance of a variable-mass body); the lift gas comes from
     the inflation system, which moves with the train, and brings no momentum flux.
     """
-    temp, p, rho, dtemp, dlnp, dlnr, _ = atmosphere(atm, h)
+    temp, p, rho, dtemp, dlnp, dlnr, g = atmosphere(atm, h)
     t_gas = temp + bf[B_SUPERHEAT]
     rho_lift = gas_density(p, bf[B_RLIFT], t_gas)
     rho_amb_gas = rho * temp / t_gas  # ambient gas at p and T_gas: rho T = p / R
@@ -69,4 +69,4 @@ def balloon_properties(
     m_add_rate = bf[B_CA] * (rho * volume_rate + volume * rho * dlnr * vz)
     m_grav = bf[B_ENV] + m_gas
     intake = (1.0 - frac) * rho_amb_gas * volume_rate if volume_rate > 0.0 else 0.0
-    return radius, volume, volume_rate, m_grav + m_add, m_grav, m_add, m_add_rate, rho, intake
+    return radius, volume, volume_rate, m_grav + m_add, m_grav, m_add, m_add_rate, rho, intake, g

@@ -118,10 +118,9 @@ def assemble(
     for b in range(bal_i.shape[0]):
         i = bal_i[b, BI_NODE]
         o = node_off[i]
-        radius, volume, _, m_in, m_grav, _, m_add_rate, rho, intake = balloon_properties(
+        radius, volume, _, m_in, m_grav, _, m_add_rate, rho, intake, g = balloon_properties(
             t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
         )
-        _, _, _, _, _, _, g = atmosphere(atm, y[o + 2])
         vx = y[o + 3] - ux
         vy = y[o + 4] - uy
         vz = y[o + 5] - uz

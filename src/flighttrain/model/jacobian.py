@@ -79,7 +79,7 @@ def jacobian(
     for b in range(bal_i.shape[0]):
         i = bal_i[b, BI_NODE]
         o = node_off[i]
-        radius, _, _, m_in, _, _, _, rho, _ = balloon_properties(
+        radius, _, _, m_in, _, _, _, rho, _, _ = balloon_properties(
             t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
         )
         inv_mass[i] += m_in
