@@ -1,5 +1,5 @@
-"""Ctrl-C during a run: the driver stops at the next step and keeps every sample it
-computed, marked incomplete (the brief: a run that fails part-way keeps what it
+"""Ctrl-C during a run: the driver stops at the next output time and keeps every
+sample it computed, marked incomplete (the brief: a run that fails part-way keeps what it
 computed)."""
 
 import os

@@ -13,7 +13,6 @@ A segment that starts at an event between ticks keeps the held torques.
 """
 
 import bisect
-import functools
 import signal
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -29,20 +28,13 @@ from flighttrain.model.build import GW_ARG, Model
 from flighttrain.model.control_setup import control_array
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
-from flighttrain.model.jacobian import jacobian
 from flighttrain.model.lookup import table_range
+from flighttrain.sim import callbacks as cb
 from flighttrain.sim import events as ev
 from flighttrain.sim import ripstitch_events as rse
 from flighttrain.sim import topology as tp
 from flighttrain.sim.estimator import Estimator
-from flighttrain.sim.integrator import (
-    Advance,
-    Counters,
-    JacFn,
-    RhsFn,
-    Segment,
-    Tolerances,
-)
+from flighttrain.sim.integrator import Advance, Counters, Segment, Tolerances
 from flighttrain.sim.timeline import T_EPS, Tables, Timeline
 
 
@@ -141,30 +133,16 @@ def _watched(model: Model, topo: tp.Topology, link_f: NDArray[np.float64]) -> li
     return [*tp.watched(model, topo, link_f), *rse.watched(link_f)]
 
 
-def _closures(
+def _packed(
     model: Model,
     tables: "_SegmentTables",
     window: tuple[float, float],
     watched: list[ev.Event],
-) -> tuple[RhsFn, JacFn, Callable[[NDArray[np.float64], NDArray[np.float64]], None]]:
-    """The three callables CVODE calls, bound to this segment's model arguments."""
+) -> cb.Packed:
+    """The arrays CVODE's callbacks read, bound to this segment's model arguments."""
     a = model.args(tables.link_f, tables.ctl_f, window, tables.bal_f, tables.node_f)
-    nf, no, li, lf, bi, bf, inf, atm, wnd, gf, cf, ww, wk, ya, gw, pf = a
     ints, vals = ev.event_table(watched)
-    ye = np.zeros(model.layout.size)
-    rs = np.zeros((3, 3))
-
-    def fun(t: float, y: NDArray[np.float64], yp: NDArray[np.float64]) -> None:
-        rhs(t, y, yp, nf, no, li, lf, bi, bf, inf, atm, wnd, gf, cf, ww, wk, ya, gw, pf)
-
-    def jac(
-        t: float, y: NDArray[np.float64], yp: NDArray[np.float64], jj: NDArray[np.float64]
-    ) -> None:
-        jacobian(t, y, jj, nf, no, li, lf, bi, bf, inf, atm, wnd, gf, cf, ww, wk, ya, gw, pf)
-
-    # called at every step: bound without a Python frame of its own, events(y, out)
-    events = functools.partial(ev.segment_events, ints, vals, no, li, lf, gf, pf, ye, rs)
-    return fun, jac, events
+    return cb.pack(a, model.layout.size, ints, vals)
 
 
 @dataclass
@@ -183,8 +161,10 @@ def _event_values(
     """The root functions of `watched` at y (as the integrator sees them)."""
     out = np.zeros(len(watched))
     if watched:
-        _, _, events = _closures(model, tables, (0.0, 0.0), watched)
-        events(y, out)
+        a = model.args(tables.link_f, tables.ctl_f, (0.0, 0.0), tables.bal_f, tables.node_f)
+        ints, vals = ev.event_table(watched)
+        ya, r = np.zeros(len(y)), np.zeros((3, 3))
+        ev.segment_events(ints, vals, a[1], a[2], a[3], a[9], a[15], ya, r, y, out)
     return out
 
 
@@ -394,7 +374,9 @@ class _Integration:
         self.topo = tp.topology(model)
         self.tol = tolerances(model)
         self.bands = bandwidth(model)
-        self.samples: list[tuple[float, NDArray[np.float64], NDArray[np.float64]]] = []
+        #: the output samples in blocks: times, states, the link table in force
+        self.chunks: list[tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]
+        self.chunks = []
         self.k_out = 0
         self.run = Run(
             t=np.zeros(0), y=np.zeros((0, len(self.y))), link_active=np.zeros((0, 0), dtype=bool)
@@ -417,10 +399,26 @@ class _Integration:
     def store_due(self) -> None:
         """Store the current state as every output sample due at or before t."""
         while self.k_out < self.n_out and self.t_grid[self.k_out] <= self.t + 1e-12:
-            self.samples.append((self.t, self.y.copy(), self.tabs.link_f.copy()))
+            self.chunks.append((np.array([self.t]), self.y[None].copy(), self.tabs.link_f.copy()))
             self.k_out += 1
             if self.progress is not None and self.k_out > 1:
                 self.progress(self.t)
+
+    def store_rows(self, t: NDArray[np.float64], y: NDArray[np.float64]) -> None:
+        """Store the states y at times t, a segment's samples at the next output times,
+        as one block."""
+        k, m = self.k_out, len(t)
+        if m == 0:
+            return
+        if not np.array_equal(t, self.t_grid[k : k + m]):  # not on the grid: one by one
+            for i in range(m):
+                self.t, self.y = float(t[i]), y[i].copy()
+                self.store_due()
+            return
+        self.chunks.append((t, y, self.tabs.link_f.copy()))
+        self.k_out += m
+        if self.progress is not None:
+            self.progress(float(t[-1]))
 
     def log(self, name: str, reason: str) -> None:
         self.run.events.append(EventRecord(self.t, name, reason, self.y.copy()))
@@ -479,10 +477,10 @@ class _Integration:
         tabs.node_f = self.topo.node_f
         if self.stop_if_interrupted():
             return
-        fun, jac, events = _closures(model, tabs, (t, t_stop), watched)
+        packed = _packed(model, tabs, (t, t_stop), watched)
         directions = [e.direction for e in watched]
         seg = Segment(
-            fun, jac, t, y, self.tol, self.bands, events, directions, self.run.counters,
+            packed, t, y, self.tol, self.bands, directions, self.run.counters,
             interrupted=self.interrupted, progress=self.progress,
         )  # fmt: skip
         # an event that fell on an output time: that sample is the post-event state
@@ -492,11 +490,10 @@ class _Integration:
         bad = _first_bad(model, step.y)
         if bad is not None:  # it failed there: keep the samples before it, stop there
             step = Advance(step.t[: bad + 1], step.y[: bad + 1], True, None, step.message)
-        for i in range(len(step.t)):
-            self.t, self.y = float(step.t[i]), step.y[i].copy()
-            last = i == len(step.t) - 1
-            if not last or (step.event is None and bad is None):
-                self.store_due()
+        self.store_rows(step.t[:-1], step.y[:-1])
+        self.t, self.y = float(step.t[-1]), step.y[-1].copy()
+        if step.event is None and bad is None:
+            self.store_due()
         why = _failure(model, self.t, self.y, step, self.run.counters)
         if why is not None:
             self.run.complete, self.run.message, self.running = False, why, False
@@ -514,12 +511,12 @@ class _Integration:
 
     def finish(self) -> Run:
         run = self.run
-        run.t = np.array([s[0] for s in self.samples])
-        run.y = np.array([s[1] for s in self.samples])
-        run.link_active = np.array([s[2][:, lay.L_ACTIVE] != 0.0 for s in self.samples])
-        run.link_state = np.array([s[2][:, _STATE_COLS] for s in self.samples]).reshape(
-            len(self.samples), -1, len(_STATE_COLS)
-        )
+        counts = [len(t) for t, _, _ in self.chunks]
+        run.t = np.concatenate([t for t, _, _ in self.chunks])
+        run.y = np.concatenate([y for _, y, _ in self.chunks])
+        links = np.array([f for _, _, f in self.chunks])
+        run.link_active = np.repeat(links[:, :, lay.L_ACTIVE] != 0.0, counts, axis=0)
+        run.link_state = np.repeat(links[:, :, _STATE_COLS], counts, axis=0)
         run.bal_f = self.tabs.bal_f
         run.phases = self.timeline.phases()
         _store_log(run, self.clock)
@@ -538,7 +535,7 @@ def integrate(
     it = _Integration(model, progress)
 
     def on_sigint(signum: int, frame: object) -> None:
-        it.interrupted[0] = True  # the segment stops at its next step, keeping its samples
+        it.interrupted[0] = True  # the segment stops at its next output time, samples kept
 
     try:
         previous = signal.signal(signal.SIGINT, on_sigint)

@@ -1,0 +1,213 @@
+"""The compiled callbacks CVODE calls: right-hand side, Jacobian and root functions as
+C functions (Numba cfuncs) around `forces.rhs`, `jacobian.jacobian` and
+`events.segment_events`, so an evaluation costs the model's arithmetic and nothing else.
+
+CVODE hands each callback its N_Vectors and one `user_data` pointer. That pointer is the
+address of a flat int64 table (`Packed.table`, laid out by the M_* indices below) holding
+the state count, the measured struct offsets, and the address and shape of every model
+array and scratch array of the segment; the callbacks rebuild NumPy views of them
+(`numba.carray`, no copy). The arrays themselves are owned by `Packed`, which must
+outlive the integration.
+"""
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numba
+import numpy as np
+from numba import carray, types
+from numba.extending import intrinsic
+from numpy.typing import NDArray
+
+from flighttrain.model.forces import rhs
+from flighttrain.model.jacobian import jacobian
+from flighttrain.sim.events import segment_events
+
+M_N = 0  #: number of states
+M_NV_OFF = 1  #: byte offset of the data pointer in a serial N_Vector's content
+M_BAND_OFF = 2  #: byte offset of the data pointer in a band SUNMatrix's content
+M_LDIM = 3  #: band storage: leading dimension
+M_SMU = 4  #: band storage: stored upper bandwidth
+M_ML = 5  #: lower bandwidth
+M_MU = 6  #: upper bandwidth
+M_JJ = 7  #: address of the dense (n, n) Jacobian scratch
+M_N_EVENTS = 8
+M_EV_INTS = 9  #: address of the event rows (n_events, 3) int64
+M_EV_VALS = 10  #: address of the event values (n_events,)
+M_EV_YA = 11  #: address of the events' attachment-copy scratch (n,)
+M_EV_R = 12  #: address of the events' rotation scratch (3, 3)
+M_ARGS = 16  #: then (address, rows, columns) of each model argument, in `rhs` order
+N_ARGS = 16
+M_SIZE = M_ARGS + 3 * N_ARGS
+
+#: (dtype, ndim) of each model argument after (t, y, ydot) of `forces.rhs`
+ARG_KINDS = (
+    ("f8", 2), ("i8", 1), ("i8", 2), ("f8", 2), ("i8", 2), ("f8", 2), ("f8", 2), ("f8", 1),
+    ("f8", 1), ("f8", 1), ("f8", 1), ("f8", 1), ("f8", 2), ("f8", 1), ("f8", 2), ("f8", 1),
+)  # fmt: skip
+
+_SIG_RHS = types.int32(types.float64, types.voidptr, types.voidptr, types.voidptr)
+_SIG_JAC = types.int32(
+    types.float64, types.voidptr, types.voidptr, types.voidptr, types.voidptr,
+    types.voidptr, types.voidptr, types.voidptr,
+)  # fmt: skip
+
+
+def _pointer_typing(typingctx: Any, address: Any) -> Any:
+    """The int64 `address` as a void pointer."""
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        return builder.inttoptr(args[0], context.get_value_type(types.voidptr))
+
+    return types.voidptr(types.int64), codegen
+
+
+_pointer: Any = intrinsic(_pointer_typing)
+
+
+@numba.njit(inline="always")
+def _word(address: int, offset: int) -> int:
+    """The 8-byte word at address + offset (offset a multiple of 8)."""
+    return carray(_pointer(address), (offset // 8 + 1,), np.int64)[offset // 8]
+
+
+@numba.njit(inline="always")
+def _content_data(handle: Any, offset: int) -> Any:
+    """The data pointer of a SUNDIALS object: its content's word at `offset`."""
+    content = carray(handle, (1,), np.int64)[0]
+    return _pointer(_word(content, offset))
+
+
+@numba.njit(inline="always")
+def _vector(handle: Any, meta: NDArray[np.int64]) -> NDArray[np.float64]:
+    return carray(_content_data(handle, meta[M_NV_OFF]), (meta[M_N],), np.float64)
+
+
+@numba.njit(inline="always")
+def _f1(meta: NDArray[np.int64], k: int) -> NDArray[np.float64]:
+    o = M_ARGS + 3 * k
+    return carray(_pointer(meta[o]), (meta[o + 1],), np.float64)
+
+
+@numba.njit(inline="always")
+def _f2(meta: NDArray[np.int64], k: int) -> NDArray[np.float64]:
+    o = M_ARGS + 3 * k
+    return carray(_pointer(meta[o]), (meta[o + 1], meta[o + 2]), np.float64)
+
+
+@numba.njit(inline="always")
+def _i1(meta: NDArray[np.int64], k: int) -> NDArray[np.int64]:
+    o = M_ARGS + 3 * k
+    return carray(_pointer(meta[o]), (meta[o + 1],), np.int64)
+
+
+@numba.njit(inline="always")
+def _i2(meta: NDArray[np.int64], k: int) -> NDArray[np.int64]:
+    o = M_ARGS + 3 * k
+    return carray(_pointer(meta[o]), (meta[o + 1], meta[o + 2]), np.int64)
+
+
+@numba.njit(inline="always")
+def _args(m: NDArray[np.int64]) -> Any:
+    """The model arguments as `ARG_KINDS` lays them out."""
+    return (
+        _f2(m, 0), _i1(m, 1), _i2(m, 2), _f2(m, 3), _i2(m, 4), _f2(m, 5), _f2(m, 6), _f1(m, 7),
+        _f1(m, 8), _f1(m, 9), _f1(m, 10), _f1(m, 11), _f2(m, 12), _f1(m, 13), _f2(m, 14),
+        _f1(m, 15),
+    )  # fmt: skip
+
+
+@numba.cfunc(_SIG_RHS, cache=True)
+def rhs_callback(t: float, y_v: Any, ydot_v: Any, user: Any) -> int:
+    """CVRhsFn: ydot = f(t, y)."""
+    m = carray(user, (M_SIZE,), np.int64)
+    a = _args(m)
+    rhs(
+        t, _vector(y_v, m), _vector(ydot_v, m), a[0], a[1], a[2], a[3], a[4], a[5], a[6],
+        a[7], a[8], a[9], a[10], a[11], a[12], a[13], a[14], a[15],
+    )  # fmt: skip
+    return 0
+
+
+@numba.cfunc(_SIG_JAC, cache=True)
+def jacobian_callback(
+    t: float, y_v: Any, fy_v: Any, jac_m: Any, user: Any, t1: Any, t2: Any, t3: Any
+) -> int:
+    """CVLsJacFn: the dense analytic Jacobian, its band copied into CVODE's band matrix
+    (column j holds rows j - mu .. j + ml at data[j * ldim + i - j + smu])."""
+    m = carray(user, (M_SIZE,), np.int64)
+    n = m[M_N]
+    a = _args(m)
+    jj = carray(_pointer(m[M_JJ]), (n, n), np.float64)
+    jacobian(
+        t, _vector(y_v, m), jj, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9],
+        a[10], a[11], a[12], a[13], a[14], a[15],
+    )  # fmt: skip
+    ldim, smu, ml, mu = m[M_LDIM], m[M_SMU], m[M_ML], m[M_MU]
+    band = carray(_content_data(jac_m, m[M_BAND_OFF]), (n * ldim,), np.float64)
+    for j in range(n):
+        base = j * ldim + smu - j
+        for i in range(max(0, j - mu), min(n, j + ml + 1)):
+            band[base + i] = jj[i, j]
+    return 0
+
+
+@numba.cfunc(_SIG_RHS, cache=True)
+def root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
+    """CVRootFn: the segment's event functions g_k(y)."""
+    m = carray(user, (M_SIZE,), np.int64)
+    n_ev = m[M_N_EVENTS]
+    if n_ev == 0:
+        return 0
+    a = _args(m)
+    ints = carray(_pointer(m[M_EV_INTS]), (n_ev, 3), np.int64)
+    vals = carray(_pointer(m[M_EV_VALS]), (n_ev,), np.float64)
+    ya = carray(_pointer(m[M_EV_YA]), (m[M_N],), np.float64)
+    r = carray(_pointer(m[M_EV_R]), (3, 3), np.float64)
+    out = carray(g_out, (n_ev,), np.float64)
+    segment_events(ints, vals, a[1], a[2], a[3], a[9], a[15], ya, r, _vector(y_v, m), out)
+    return 0
+
+
+@dataclass
+class Packed:
+    """A segment's arrays and the table of their addresses the callbacks read. Keep it
+    alive while CVODE may call back."""
+
+    table: NDArray[np.int64]
+    keep: list[NDArray[Any]] = field(default_factory=list)
+
+    @property
+    def address(self) -> int:
+        return int(self.table.ctypes.data)
+
+
+def pack(
+    args: tuple[NDArray[Any], ...],
+    n_states: int,
+    ints: NDArray[np.int64],
+    vals: NDArray[np.float64],
+) -> Packed:
+    """The user-data table of a segment: model arguments `args` (as `Model.args` gives
+    them) and the event rows (`events.event_table`)."""
+    if len(args) != N_ARGS:
+        raise ValueError(f"{len(args)} model arguments, the callbacks take {N_ARGS}")
+    table = np.zeros(M_SIZE, dtype=np.int64)
+    packed = Packed(table)
+    for k, (a, (dtype, ndim)) in enumerate(zip(args, ARG_KINDS, strict=True)):
+        if a.dtype != np.dtype(dtype) or a.ndim != ndim or not a.flags.c_contiguous:
+            raise TypeError(f"model argument {k}: {a.dtype} {a.ndim}-d, expected {dtype} {ndim}-d")
+        packed.keep.append(a)
+        o = M_ARGS + 3 * k
+        table[o : o + 1 + ndim] = [a.ctypes.data, *a.shape]
+    jj = np.zeros((n_states, n_states))
+    ints = np.ascontiguousarray(ints, dtype=np.int64).reshape(-1, 3)
+    vals = np.ascontiguousarray(vals, dtype=float)
+    ya, r = np.zeros(n_states), np.zeros((3, 3))
+    packed.keep += [jj, ints, vals, ya, r]
+    table[M_N] = n_states
+    table[M_JJ] = jj.ctypes.data
+    table[M_N_EVENTS] = len(vals)
+    table[M_EV_INTS], table[M_EV_VALS] = ints.ctypes.data, vals.ctypes.data
+    table[M_EV_YA], table[M_EV_R] = ya.ctypes.data, r.ctypes.data
+    return packed
