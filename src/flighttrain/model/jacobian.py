@@ -71,7 +71,40 @@ def jacobian(
     gw: NDArray[np.float64],
     par_f: NDArray[np.float64],
 ) -> None:
-    """Fill the dense (n, n) array jac (only the band is read by a band solver).
+    """Fill the dense (n, n) array jac (only the band is read by a band solver): zero it,
+    then `jacobian_add`."""
+    jac[:, :] = 0.0
+    jacobian_add(
+        t, y, jac, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm, wind_tab, gon_f,
+        ctl_f, wwin, work, ya, gw, par_f,
+    )  # fmt: skip
+
+
+@jit
+def jacobian_add(
+    t: float,
+    y: NDArray[np.float64],
+    jac: NDArray[np.float64],
+    node_f: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    bal_i: NDArray[np.int64],
+    bal_f: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    gon_f: NDArray[np.float64],
+    ctl_f: NDArray[np.float64],
+    wwin: NDArray[np.float64],
+    work: NDArray[np.float64],
+    ya: NDArray[np.float64],
+    gw: NDArray[np.float64],
+    par_f: NDArray[np.float64],
+) -> None:
+    """Add the Jacobian into jac, which must be all zero on entry. Every entry it writes
+    outside the band is an exact zero (tests/sim/test_callbacks.py), so the band
+    solver's callback (sim/callbacks.py) zeroes only the band between calls, not n^2.
 
     With a rigid gondola (node 0) the columns of its 23 states and of node 1's block are
     forward differences of `rhs` (the rigid block is small and dense; its exact Jacobian
@@ -79,7 +112,6 @@ def jacobian(
     top node), the columns of its 13 states and of the node below; every other column is
     analytic.
     """
-    jac[:, :] = 0.0
     n_nodes = node_f.shape[0]
     inv_mass = work[:n_nodes, 3]
     rigid = gon_f.shape[0] > 0

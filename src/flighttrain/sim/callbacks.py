@@ -20,7 +20,7 @@ from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from flighttrain.model.forces import rhs
-from flighttrain.model.jacobian import jacobian
+from flighttrain.model.jacobian import jacobian_add
 from flighttrain.sim.events import segment_events
 
 M_N = 0  #: number of states
@@ -133,13 +133,14 @@ def rhs_callback(t: float, y_v: Any, ydot_v: Any, user: Any) -> int:
 def jacobian_callback(
     t: float, y_v: Any, fy_v: Any, jac_m: Any, user: Any, t1: Any, t2: Any, t3: Any
 ) -> int:
-    """CVLsJacFn: the dense analytic Jacobian, its band copied into CVODE's band matrix
-    (column j holds rows j - mu .. j + ml at data[j * ldim + i - j + smu])."""
+    """CVLsJacFn: the analytic Jacobian into the dense scratch, its band moved into
+    CVODE's band matrix (column j holds rows j - mu .. j + ml at
+    data[j * ldim + i - j + smu]) and zeroed in the scratch for the next call."""
     m = carray(user, (M_SIZE,), np.int64)
     n = m[M_N]
     a = _args(m)
     jj = carray(_pointer(m[M_JJ]), (n, n), np.float64)
-    jacobian(
+    jacobian_add(
         t, _vector(y_v, m), jj, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9],
         a[10], a[11], a[12], a[13], a[14], a[15],
     )  # fmt: skip
@@ -149,6 +150,7 @@ def jacobian_callback(
         base = j * ldim + smu - j
         for i in range(max(0, j - mu), min(n, j + ml + 1)):
             band[base + i] = jj[i, j]
+            jj[i, j] = 0.0
     return 0
 
 
