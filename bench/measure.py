@@ -176,7 +176,7 @@ def provenance() -> dict[str, Any]:
 
 def save(name: str, data: dict[str, Any]) -> Path:
     """Write results as JSON to bench/results/name."""
-    RESULTS.mkdir(parents=True, exist_ok=True)
     path = RESULTS / name
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(data, indent=2, default=float) + "\n")
     return path

@@ -4,8 +4,9 @@ Run: `make bench`, or `.venv/bin/python bench/suite.py [--quick] [CASE ...]` whe
 is one of the flighttrain cases (`descent-fast`, `descent-slow`, `pointing-gust`,
 `descent-fast-{10,20,40,80,160}seg`) or `baseline`, `moordyn`, `fresh-process`; none
 names them all. Prints a table and saves bench/results/suite.json (machine, versions,
-git commit and every figure). Metrics and the reference runs: bench/measure.py;
-docs/speed.md explains them and records the measured figures.
+git commit and every figure); a quick or partial run goes to bench/results/runs/ with
+its time in the name, never over the full record. Metrics and the reference runs:
+bench/measure.py; docs/speed.md explains them and records the measured figures.
 
 --quick: one timing per case instead of the best of three, the scaling series over 50 s,
 the researcher baseline over 1 s, MoorDyn at 10 and 20 segments over 5 s.
@@ -215,7 +216,10 @@ def main(argv: list[str]) -> int:
     result["targets"] = targets(result)
     result["suite_wall_s"] = time.perf_counter() - start
     _print(result)
-    print(f"saved {measure.save('suite.json', result)}")
+    # the full suite is the record (suite.json); a partial or quick run never replaces it
+    full = not a.names and not a.quick
+    stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
+    print(f"saved {measure.save('suite.json' if full else f'runs/suite-{stamp}.json', result)}")
     return 0
 
 

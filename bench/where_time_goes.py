@@ -4,13 +4,14 @@ Run: `python bench/where_time_goes.py [PRESET ...]` (default descent-fast and po
 For each preset it prints and saves to bench/results/profile.json:
 
 - a cProfile of `integrate` (Python-level time by function, top entries);
-- the cost of one right-hand side three ways: the compiled kernel called in a compiled
-  loop (no Python at all), the kernel called from Python (Numba's dispatch), and the
-  Python closure CVODE calls (dispatch plus one more Python frame); likewise the
+- the cost of one right-hand side two ways: the compiled kernel called in a compiled
+  loop (what CVODE's C callbacks pay, sim/callbacks.py) and the kernel called from
+  Python (Numba's dispatch, what a Python-level solver wrapper would add); likewise the
   Jacobian;
-- the run's wall time split into rhs, Jacobian, event and remaining (CVODE's own work
-  and the sksundae wrapper), from those per-call costs and the counters;
-- the step count with CVODE's maximum BDF order 2 (the wrapper's setting) and 5.
+- the run's wall time split into rhs, Jacobian and remaining (CVODE's own work: the band
+  LU factorisations and solves, vector operations; and the driver's Python between
+  output times), from the kernels' per-call costs and the counters;
+- the step count with CVODE's maximum BDF order 2 (the default) and 5.
 """
 
 import cProfile
@@ -69,13 +70,9 @@ def call_costs(model: Model) -> dict[str, float]:
     _jacobian_loop(CALLS // 10, t, y, jac, *args)
     jac_kernel = 1e6 * (time.perf_counter() - start) / (CALLS // 10)
 
-    def closure(t: float, y: np.ndarray, yp: np.ndarray) -> None:
-        rhs(t, y, yp, *args)
-
     return {
         "rhs_kernel_us": kernel,
         "rhs_from_python_us": _per_call(lambda: rhs(t, y, ydot, *args), CALLS),
-        "rhs_closure_us": _per_call(lambda: closure(t, y, ydot), CALLS),
         "jacobian_kernel_us": jac_kernel,
         "jacobian_from_python_us": _per_call(lambda: jacobian(t, y, jac, *args), CALLS // 10),
         "states": float(len(y)),
@@ -125,8 +122,8 @@ def analyse(name: str) -> dict[str, Any]:
     c = run.counters
     n_cols = len(model.layout.node_offset)
     split = {
-        "rhs_s": c.rhs_evaluations * costs["rhs_closure_us"] * 1e-6,
-        "jacobian_s": c.jacobian_evaluations * costs["jacobian_from_python_us"] * 1e-6,
+        "rhs_s": c.rhs_evaluations * costs["rhs_kernel_us"] * 1e-6,
+        "jacobian_s": c.jacobian_evaluations * costs["jacobian_kernel_us"] * 1e-6,
     }
     split["rest_s"] = wall - split["rhs_s"] - split["jacobian_s"]
     report, prof_wall = profile_run(model)

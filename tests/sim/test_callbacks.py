@@ -38,8 +38,8 @@ class _Sundials:
         data = ctypes.cast(lib.SUNBandMatrix_Data(self.a), ctypes.POINTER(ctypes.c_double))
         self.band = np.ctypeslib.as_array(data, (n * self.ldim,))
 
-    def pack(self, packed: cb.Packed, bands: tuple[int, int]) -> None:
-        t = packed.table
+    def pack(self, tables: cb.Tables, bands: tuple[int, int]) -> None:
+        t = tables.table
         t[cb.M_NV_OFF], t[cb.M_BAND_OFF] = self.lib.nvector_data_offset, self.lib.band_data_offset
         t[cb.M_LDIM], t[cb.M_SMU] = self.ldim, self.smu
         t[cb.M_ML], t[cb.M_MU] = bands
@@ -70,7 +70,8 @@ def test_callbacks_equal_the_kernels_bit_for_bit(preset: str) -> None:
     ]
     ints, vals = ev.event_table(watched)
     args = model.args()
-    packed = cb.pack(args, n, ints, vals)
+    packed = cb.Tables(n)
+    packed.bind(args, ints, vals)
     s = _Sundials(n, bands)
     s.pack(packed, bands)
     rng = np.random.default_rng(7)
@@ -110,4 +111,4 @@ def test_pack_names_a_mistyped_argument() -> None:
     args = list(model.args())
     args[1] = args[1].astype(np.int32)
     with pytest.raises(TypeError, match="model argument 1"):
-        cb.pack(tuple(args), model.layout.size, *ev.event_table([]))
+        cb.Tables(model.layout.size).bind(tuple(args), *ev.event_table([]))

@@ -3,14 +3,13 @@ C functions (Numba cfuncs) around `forces.rhs`, `jacobian.jacobian` and
 `events.segment_events`, so an evaluation costs the model's arithmetic and nothing else.
 
 CVODE hands each callback its N_Vectors and one `user_data` pointer. That pointer is the
-address of a flat int64 table (`Packed.table`, laid out by the M_* indices below) holding
+address of a flat int64 table (`Tables.table`, laid out by the M_* indices below) holding
 the state count, the measured struct offsets, and the address and shape of every model
 array and scratch array of the segment; the callbacks rebuild NumPy views of them
-(`numba.carray`, no copy). The arrays themselves are owned by `Packed`, which must
+(`numba.carray`, no copy). The arrays themselves are held by `Tables`, which must
 outlive the integration.
 """
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import numba
@@ -171,45 +170,43 @@ def root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
     return 0
 
 
-@dataclass
-class Packed:
-    """A segment's arrays and the table of their addresses the callbacks read. Keep it
-    alive while CVODE may call back."""
-
-    table: NDArray[np.int64]
-    keep: list[NDArray[Any]] = field(default_factory=list)
-
-    @property
-    def address(self) -> int:
-        return int(self.table.ctypes.data)
+def _address(a: NDArray[Any]) -> int:
+    return int(a.__array_interface__["data"][0])
 
 
-def pack(
-    args: tuple[NDArray[Any], ...],
-    n_states: int,
-    ints: NDArray[np.int64],
-    vals: NDArray[np.float64],
-) -> Packed:
-    """The user-data table of a segment: model arguments `args` (as `Model.args` gives
-    them) and the event rows (`events.event_table`)."""
-    if len(args) != N_ARGS:
-        raise ValueError(f"{len(args)} model arguments, the callbacks take {N_ARGS}")
-    table = np.zeros(M_SIZE, dtype=np.int64)
-    packed = Packed(table)
-    for k, (a, (dtype, ndim)) in enumerate(zip(args, ARG_KINDS, strict=True)):
-        if a.dtype != np.dtype(dtype) or a.ndim != ndim or not a.flags.c_contiguous:
-            raise TypeError(f"model argument {k}: {a.dtype} {a.ndim}-d, expected {dtype} {ndim}-d")
-        packed.keep.append(a)
-        o = M_ARGS + 3 * k
-        table[o : o + 1 + ndim] = [a.ctypes.data, *a.shape]
-    jj = np.zeros((n_states, n_states))
-    ints = np.ascontiguousarray(ints, dtype=np.int64).reshape(-1, 3)
-    vals = np.ascontiguousarray(vals, dtype=float)
-    ya, r = np.zeros(n_states), np.zeros((3, 3))
-    packed.keep += [jj, ints, vals, ya, r]
-    table[M_N] = n_states
-    table[M_JJ] = jj.ctypes.data
-    table[M_N_EVENTS] = len(vals)
-    table[M_EV_INTS], table[M_EV_VALS] = ints.ctypes.data, vals.ctypes.data
-    table[M_EV_YA], table[M_EV_R] = ya.ctypes.data, r.ctypes.data
-    return packed
+class Tables:
+    """The user-data table the callbacks read and the scratch arrays it points to, for
+    one run (n states); `bind` points it at a segment's model arguments and event rows,
+    which it keeps alive until the next `bind`."""
+
+    def __init__(self, n_states: int) -> None:
+        self.table = np.zeros(M_SIZE, dtype=np.int64)
+        self.jj = np.zeros((n_states, n_states))  # zero but for the band in use
+        self.ya, self.r = np.zeros(n_states), np.zeros((3, 3))
+        self.table[M_N] = n_states
+        self.table[M_JJ] = _address(self.jj)
+        self.table[M_EV_YA], self.table[M_EV_R] = _address(self.ya), _address(self.r)
+        self._bound: tuple[Any, ...] = ()
+        self.address = _address(self.table)
+
+    def bind(
+        self, args: tuple[NDArray[Any], ...], ints: NDArray[np.int64], vals: NDArray[np.float64]
+    ) -> None:
+        """Model arguments `args` (as `Model.args` gives them) and the event rows
+        (`events.event_table`)."""
+        if len(args) != N_ARGS:
+            raise ValueError(f"{len(args)} model arguments, the callbacks take {N_ARGS}")
+        table = self.table
+        for k, (a, (dtype, ndim)) in enumerate(zip(args, ARG_KINDS, strict=True)):
+            if a.dtype != np.dtype(dtype) or a.ndim != ndim or not a.flags.c_contiguous:
+                raise TypeError(
+                    f"model argument {k}: {a.dtype} {a.ndim}-d, expected {dtype} {ndim}-d"
+                )
+            o = M_ARGS + 3 * k
+            table[o] = _address(a)
+            table[o + 1 : o + 1 + ndim] = a.shape
+        ints = np.ascontiguousarray(ints, dtype=np.int64).reshape(-1, 3)
+        vals = np.ascontiguousarray(vals, dtype=float)
+        table[M_N_EVENTS] = len(vals)
+        table[M_EV_INTS], table[M_EV_VALS] = _address(ints), _address(vals)
+        self._bound = (*args, ints, vals)

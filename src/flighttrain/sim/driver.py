@@ -29,12 +29,11 @@ from flighttrain.model.control_setup import control_array
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
 from flighttrain.model.lookup import table_range
-from flighttrain.sim import callbacks as cb
 from flighttrain.sim import events as ev
 from flighttrain.sim import ripstitch_events as rse
 from flighttrain.sim import topology as tp
 from flighttrain.sim.estimator import Estimator
-from flighttrain.sim.integrator import Advance, Counters, Segment, Tolerances
+from flighttrain.sim.integrator import Advance, Counters, Solver, Tolerances
 from flighttrain.sim.timeline import T_EPS, Tables, Timeline
 
 
@@ -131,18 +130,6 @@ def tolerances(model: Model) -> Tolerances:
 def _watched(model: Model, topo: tp.Topology, link_f: NDArray[np.float64]) -> list[ev.Event]:
     """Every root of a segment but the timeline's: topology, then ripstitch."""
     return [*tp.watched(model, topo, link_f), *rse.watched(link_f)]
-
-
-def _packed(
-    model: Model,
-    tables: "_SegmentTables",
-    window: tuple[float, float],
-    watched: list[ev.Event],
-) -> cb.Packed:
-    """The arrays CVODE's callbacks read, bound to this segment's model arguments."""
-    a = model.args(tables.link_f, tables.ctl_f, window, tables.bal_f, tables.node_f)
-    ints, vals = ev.event_table(watched)
-    return cb.pack(a, model.layout.size, ints, vals)
 
 
 @dataclass
@@ -386,6 +373,10 @@ class _Integration:
         self.stops = _stops(model, self.clock)
         self.running = True
         self.interrupted = [False]  #: set by Ctrl-C (SIGINT) while integrating
+        self.solver = Solver(
+            model.layout.size, self.tol, self.bands, self.run.counters, self.interrupted,
+            self.progress,
+        )  # fmt: skip
         self.add_stops(self.timeline.stops(self.tabs.bal_f))
         self.advance_timeline()  # what fires at t = 0 is in the first sample
         self.store_due()
@@ -477,16 +468,13 @@ class _Integration:
         tabs.node_f = self.topo.node_f
         if self.stop_if_interrupted():
             return
-        packed = _packed(model, tabs, (t, t_stop), watched)
+        args = model.args(tabs.link_f, tabs.ctl_f, (t, t_stop), tabs.bal_f, tabs.node_f)
         directions = [e.direction for e in watched]
-        seg = Segment(
-            packed, t, y, self.tol, self.bands, directions, self.run.counters,
-            interrupted=self.interrupted, progress=self.progress,
-        )  # fmt: skip
         # an event that fell on an output time: that sample is the post-event state
         self.store_due()
         k = self.k_out
-        step = seg.run(self.t_grid[k:] if k < self.n_out else self.t_grid[:0], t_stop)
+        grid = self.t_grid[k:] if k < self.n_out else self.t_grid[:0]
+        step = self.solver.run(args, ev.event_table(watched), directions, t, y, grid, t_stop)
         bad = _first_bad(model, step.y)
         if bad is not None:  # it failed there: keep the samples before it, stop there
             step = Advance(step.t[: bad + 1], step.y[: bad + 1], True, None, step.message)
@@ -498,7 +486,7 @@ class _Integration:
         if why is not None:
             self.run.complete, self.run.message, self.running = False, why, False
             return
-        if step.event == seg.interrupt_index:
+        if step.interrupted:
             self.run.complete = False
             self.run.message = f"interrupted by the user at t = {self.t:.6g} s"
             self.running = False
@@ -510,6 +498,7 @@ class _Integration:
                 self.on_event(watched[step.event])
 
     def finish(self) -> Run:
+        self.solver.close()
         run = self.run
         counts = [len(t) for t, _, _ in self.chunks]
         run.t = np.concatenate([t for t, _, _ in self.chunks])

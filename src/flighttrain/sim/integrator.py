@@ -3,12 +3,15 @@ method family of MATLAB's ode15s that the paper used) with a band linear solver 
 the analytic Jacobian and CVODE's own root finding.
 
 CVODE is driven through its C API (sim/sundials.py) and calls the compiled callbacks of
-sim/callbacks.py directly, so no Python runs inside an integration step. A `Segment` is
-one restart: discontinuities (cut links, inflation knots) end a segment and the driver
-opens a new one from the state there, so the BDF history never spans a kink.
+sim/callbacks.py directly, so no Python runs inside an integration step. A run has one
+`Solver`; each of its segments is a restart (`Solver.run` re-initialises CVODE at the
+segment's start): discontinuities (cut links, inflation knots, controller ticks) end a
+segment and the driver opens a new one from the state there, so the BDF history never
+spans a kink.
 """
 
 import ctypes
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -17,6 +20,8 @@ from numpy.typing import NDArray
 
 from flighttrain.sim import callbacks as cb
 from flighttrain.sim import sundials as sd
+
+_INT_P = ctypes.POINTER(ctypes.c_int)
 
 
 @dataclass
@@ -31,14 +36,16 @@ class Counters:
 
 @dataclass(frozen=True)
 class Advance:
-    """What one `Segment.run` returned: the states at the requested output times it
-    reached, then the state where it stopped (t_stop, an event or a failure)."""
+    """What one `Solver.run` returned: the states at the requested output times it
+    reached, then the state where it stopped (t_stop, an event, an interrupt or a
+    failure)."""
 
     t: NDArray[np.float64]  #: (n,) times after t0 [s]; the last is where it stopped
     y: NDArray[np.float64]  #: (n, n_states)
     ok: bool
     event: int | None  #: index of the event that stopped it
     message: str
+    interrupted: bool = False  #: stopped by Ctrl-C (the last two rows are one sample)
 
 
 @dataclass(frozen=True)
@@ -52,127 +59,135 @@ class Tolerances:
     max_order: int = 2  #: BDF order limit (solver.max_order)
 
 
-class Segment:
-    """One CVODE integration from (t0, y0) with fixed model arguments and events.
+class Solver:
+    """CVODE for one run of n states: the SUNDIALS objects are made once and freed by
+    `close` (or on leaving a `with` block); every segment re-initialises them.
 
-    `packed` (callbacks.pack) holds the segment's model tables and event rows; every
-    event is terminal, located in the direction `directions[k]` (-1 falling, +1 rising,
-    0 either). `run` asks CVODE for one output time after the other. A Ctrl-C (Python
-    runs its handler, which sets `interrupted[0]`, when CVODE returns at the next output
-    time) ends the run there as the pseudo-event `interrupt_index`, so what was computed
-    is kept. `progress(t)` is called after the output time at which every further
-    PROGRESS_EVERY steps were done.
+    Every event of a segment is terminal, located in the direction `directions[k]`
+    (-1 falling, +1 rising, 0 either). A Ctrl-C (Python runs its handler, which sets
+    `interrupted[0]`, when CVODE returns at the next output time) ends the segment there,
+    so what was computed is kept. `progress(t)` is called after the output time at which
+    every further PROGRESS_EVERY steps were done.
     """
 
     PROGRESS_EVERY = 2000
 
     def __init__(
         self,
-        packed: cb.Packed,
-        t0: float,
-        y0: NDArray[np.float64],
+        n: int,
         tol: Tolerances,
         bandwidth: tuple[int, int],
-        directions: list[int],
         counters: Counters,
         interrupted: list[bool] | None = None,
         progress: Callable[[float], None] | None = None,
     ) -> None:
-        self._packed = packed
-        self._t0 = t0
-        self._y0 = np.array(y0, dtype=float)
-        self._tol = tol
-        self._bands = bandwidth
-        self._directions = np.array(directions, dtype=np.intc)
+        self.lib = lib = sd.library()
+        self.tables = cb.Tables(n)
         self._counters = counters
         self._stop = interrupted if interrupted is not None else [False]
         self._progress = progress
-        self.interrupt_index = len(directions)  #: the `event` of an interrupted run
-        counters.segments += 1
-
-    def run(self, times: NDArray[np.float64], t_stop: float) -> Advance:
-        """Integrate to t_stop, returning the state at each of `times` (those strictly
-        between t0 and t_stop) on the way, stopping early at an event or a failure."""
-        inside = times[(times > self._t0) & (times < t_stop)]
-        with _Cvode(self, t_stop) as solver:
-            return solver.advance([*inside.tolist(), t_stop], t_stop)
-
-
-class _Cvode:
-    """The SUNDIALS objects of one segment, freed on exit."""
-
-    def __init__(self, seg: Segment, t_stop: float) -> None:
-        self.lib = lib = sd.library()
-        self.seg = seg
-        n = len(seg._y0)
+        self._started = False
         self.ctx = ctypes.c_void_p()
         _check(lib.SUNContext_Create(0, ctypes.byref(self.ctx)), "SUNContext_Create")
         lib.SUNContext_ClearErrHandlers(self.ctx)  # failures come back as return flags
         self.y = lib.N_VNew_Serial(n, self.ctx)
         self.atol = lib.N_VNew_Serial(n, self.ctx)
         self.y_np = sd.vector_array(lib, self.y, n)
-        self.y_np[:] = seg._y0
-        sd.vector_array(lib, self.atol, n)[:] = seg._tol.atol
-        ml, mu = seg._bands
+        sd.vector_array(lib, self.atol, n)[:] = tol.atol
+        ml, mu = bandwidth
         self.a = lib.SUNBandMatrix(n, mu, ml, self.ctx)
         self.ls = lib.SUNLinSol_Band(self.y, self.a, self.ctx)
         self.mem = ctypes.c_void_p(lib.CVodeCreate(sd.CV_BDF, self.ctx))
-        table = seg._packed.table
+        table = self.tables.table
         table[cb.M_NV_OFF], table[cb.M_BAND_OFF] = lib.nvector_data_offset, lib.band_data_offset
         table[cb.M_LDIM] = lib.SUNBandMatrix_LDim(self.a)
         table[cb.M_SMU] = lib.SUNBandMatrix_StoredUpperBandwidth(self.a)
         table[cb.M_ML], table[cb.M_MU] = ml, mu
-        mem, tol, n_ev = self.mem, seg._tol, len(seg._directions)
-        _check(lib.CVodeInit(mem, cb.rhs_callback.address, seg._t0, self.y), "CVodeInit")
-        _check(lib.CVodeSetUserData(mem, seg._packed.address), "CVodeSetUserData")
+        self._tol = tol
+        self._free = weakref.finalize(
+            self, _free, lib, self.mem, self.ls, self.a, self.y, self.atol, self.ctx
+        )
+
+    def _start(self, t0: float) -> None:
+        """The first segment: CVodeInit and the settings that hold for the run."""
+        lib, mem, tol = self.lib, self.mem, self._tol
+        _check(lib.CVodeInit(mem, cb.rhs_callback.address, t0, self.y), "CVodeInit")
+        _check(lib.CVodeSetUserData(mem, self.tables.address), "CVodeSetUserData")
         _check(lib.CVodeSVtolerances(mem, tol.rtol, self.atol), "CVodeSVtolerances")
         _check(lib.CVodeSetLinearSolver(mem, self.ls, self.a), "CVodeSetLinearSolver")
         _check(lib.CVodeSetJacFn(mem, cb.jacobian_callback.address), "CVodeSetJacFn")
         _check(lib.CVodeSetMaxOrd(mem, tol.max_order), "CVodeSetMaxOrd")
         _check(lib.CVodeSetMaxNumSteps(mem, tol.max_steps), "CVodeSetMaxNumSteps")
         _check(lib.CVodeSetMaxStep(mem, tol.max_step), "CVodeSetMaxStep")
-        _check(lib.CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime")
-        if n_ev:
-            _check(lib.CVodeRootInit(mem, n_ev, cb.root_callback.address), "CVodeRootInit")
-            dirs = seg._directions.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
-            _check(lib.CVodeSetRootDirection(mem, dirs), "CVodeSetRootDirection")
-            lib.CVodeSetNoInactiveRootWarn(mem)
+        lib.CVodeSetNoInactiveRootWarn(mem)
+        self._started = True
 
-    def __enter__(self) -> "_Cvode":
+    def __enter__(self) -> "Solver":
         return self
 
     def __exit__(self, *exc: object) -> None:
-        self.count()
-        lib = self.lib
-        lib.CVodeFree(ctypes.byref(self.mem))
-        lib.SUNLinSolFree(self.ls)
-        lib.SUNMatDestroy(self.a)
-        lib.N_VDestroy(self.y)
-        lib.N_VDestroy(self.atol)
-        lib.SUNContext_Free(ctypes.byref(self.ctx))
+        self.close()
 
-    def steps(self) -> int:
+    def close(self) -> None:
+        """Free the SUNDIALS objects (once; also done when the Solver is collected)."""
+        self._free()
+
+    def run(
+        self,
+        args: tuple[NDArray[np.float64], ...],
+        events: tuple[NDArray[np.int64], NDArray[np.float64]],
+        directions: list[int],
+        t0: float,
+        y0: NDArray[np.float64],
+        times: NDArray[np.float64],
+        t_stop: float,
+    ) -> Advance:
+        """One segment from (t0, y0) with model arguments `args` (`Model.args`) and the
+        event rows `events` (`events.event_table`): integrate to t_stop, returning the
+        state at each of `times` (those strictly between t0 and t_stop) on the way,
+        stopping early at an event, an interrupt or a failure."""
+        lib, mem = self.lib, self.mem
+        self.tables.bind(args, *events)
+        self.y_np[:] = y0
+        if not self._started:
+            self._start(t0)
+        else:
+            _check(lib.CVodeReInit(mem, t0, self.y), "CVodeReInit")
+        dirs = np.array(directions, dtype=np.intc)
+        _check(lib.CVodeRootInit(mem, len(dirs), cb.root_callback.address), "CVodeRootInit")
+        if len(dirs):
+            _check(lib.CVodeSetRootDirection(mem, dirs.ctypes.data_as(_INT_P)), "root direction")
+        _check(lib.CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime")
+        self._counters.segments += 1
+        inside = times[(times > t0) & (times < t_stop)]
+        try:
+            return self._advance([*inside.tolist(), t_stop], t0, t_stop, len(dirs))
+        finally:
+            self._count()
+
+    def _steps(self) -> int:
         n = ctypes.c_long()
         self.lib.CVodeGetNumSteps(self.mem, ctypes.byref(n))
         return n.value
 
-    def count(self) -> None:
-        lib, c, n = self.lib, self.seg._counters, ctypes.c_long()
-        c.steps += self.steps()
+    def _count(self) -> None:
+        """Add the segment's work to the counters (CVODE resets its own at a restart)."""
+        lib, c, n = self.lib, self._counters, ctypes.c_long()
+        c.steps += self._steps()
         lib.CVodeGetNumRhsEvals(self.mem, ctypes.byref(n))
         c.rhs_evaluations += n.value
         lib.CVodeGetNumJacEvals(self.mem, ctypes.byref(n))
         c.jacobian_evaluations += n.value
 
-    def advance(self, outputs: list[float], t_stop: float) -> Advance:
-        seg, lib = self.seg, self.lib
+    def _advance(self, outputs: list[float], t0: float, t_stop: float, n_ev: int) -> Advance:
+        lib = self.lib
         t_out = np.empty(len(outputs) + 1)
         y_out = np.empty((len(outputs) + 1, len(self.y_np)))
         k = 0
-        t_ret = ctypes.c_double(seg._t0)
+        t_ret = ctypes.c_double(t0)
         event: int | None = None
-        ok, message = True, ""
-        every, base = seg.PROGRESS_EVERY, seg._counters.steps
+        ok, message, interrupted = True, "", False
+        every, base = self.PROGRESS_EVERY, self._counters.steps
         reported = base // every
         for tout in outputs:
             flag = lib.CVode(self.mem, tout, self.y, ctypes.byref(t_ret), sd.CV_NORMAL)
@@ -182,21 +197,32 @@ class _Cvode:
                 ok, message = False, sd.MESSAGES.get(flag, f"CVODE flag {flag}")
                 break
             if flag == sd.CV_ROOT_RETURN:
-                found = np.zeros(len(seg._directions), dtype=np.intc)
-                lib.CVodeGetRootInfo(self.mem, found.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
+                found = np.zeros(n_ev, dtype=np.intc)
+                lib.CVodeGetRootInfo(self.mem, found.ctypes.data_as(_INT_P))
                 event = int(np.flatnonzero(found)[0])
                 break
             if flag == sd.CV_TSTOP_RETURN or tout >= t_stop:
                 break
-            if seg._stop[0]:  # that sample is kept; the run stops where it was taken
+            if self._stop[0]:  # that sample is kept; the run stops where it was taken
                 t_out[k], y_out[k] = t_out[k - 1], y_out[k - 1]
                 k += 1
-                event = seg.interrupt_index
+                interrupted = True
                 break
-            if seg._progress is not None and (base + self.steps()) // every > reported:
-                reported = (base + self.steps()) // every
-                seg._progress(t_ret.value)
-        return Advance(t_out[:k], y_out[:k], ok, event, message)
+            if self._progress is not None and (base + self._steps()) // every > reported:
+                reported = (base + self._steps()) // every
+                self._progress(t_ret.value)
+        return Advance(t_out[:k], y_out[:k], ok, event, message, interrupted)
+
+
+def _free(
+    lib: sd.Library, mem: ctypes.c_void_p, ls: int, a: int, y: int, atol: int, ctx: ctypes.c_void_p
+) -> None:
+    lib.CVodeFree(ctypes.byref(mem))
+    lib.SUNLinSolFree(ls)
+    lib.SUNMatDestroy(a)
+    lib.N_VDestroy(y)
+    lib.N_VDestroy(atol)
+    lib.SUNContext_Free(ctypes.byref(ctx))
 
 
 def _check(flag: int, what: str) -> None:

@@ -110,6 +110,7 @@ _SIGNATURES: dict[str, tuple[str, type | None, tuple[type, ...]]] = {
     "SUNLinSol_Band": ("sunlinsolband", _vp, (_vp, _vp, _vp)),
     "CVodeCreate": ("cvode", _vp, (_int, _vp)),
     "CVodeInit": ("cvode", _int, (_vp, _vp, _real, _vp)),
+    "CVodeReInit": ("cvode", _int, (_vp, _real, _vp)),
     "CVodeSVtolerances": ("cvode", _int, (_vp, _real, _vp)),
     "CVodeSetLinearSolver": ("cvode", _int, (_vp, _vp, _vp)),
     "CVodeSetJacFn": ("cvode", _int, (_vp, _vp)),
