@@ -75,19 +75,20 @@ def test_callbacks_equal_the_kernels_bit_for_bit(preset: str) -> None:
     s = _Sundials(n, bands)
     s.pack(packed, bands)
     rng = np.random.default_rng(7)
+    c = cb.compiled()
     try:
         for y in _states(model, rng):
             t = float(rng.uniform(0.0, 5.0))
             s.y_np[:] = y
             expected = np.zeros(n)
             rhs(t, y.copy(), expected, *args)
-            assert cb.rhs_callback.ctypes(t, s.y, s.f, packed.address) == 0
+            assert c.rhs.ctypes(t, s.y, s.f, packed.address) == 0
             np.testing.assert_array_equal(s.f_np, expected)
 
             dense = np.zeros((n, n))
             jacobian(t, y.copy(), dense, *args)
             s.band[:] = np.nan
-            cb.jacobian_callback.ctypes(t, s.y, s.f, s.a, packed.address, None, None, None)
+            c.jacobian.ctypes(t, s.y, s.f, s.a, packed.address, None, None, None)
             i, j = np.nonzero(dense)
             assert np.all((i - j <= ml) & (j - i <= mu)), "Jacobian entries outside the band"
             for col in range(n):
@@ -100,7 +101,7 @@ def test_callbacks_equal_the_kernels_bit_for_bit(preset: str) -> None:
             ev.segment_events(ints, vals, args[1], args[2], args[3], args[9], args[15], ya, r, y, g)
             out = np.full(len(vals), np.nan)
             out_p = out.ctypes.data_as(ctypes.c_void_p)
-            assert cb.root_callback.ctypes(0.0, s.y, out_p, packed.address) == 0
+            assert c.root.ctypes(0.0, s.y, out_p, packed.address) == 0
             np.testing.assert_array_equal(out, g)
     finally:
         s.close()

@@ -10,6 +10,8 @@ array and scratch array of the segment; the callbacks rebuild NumPy views of the
 outlive the integration.
 """
 
+import functools
+from dataclasses import dataclass
 from typing import Any
 
 import numba
@@ -116,8 +118,7 @@ def _args(m: NDArray[np.int64]) -> Any:
     )  # fmt: skip
 
 
-@numba.cfunc(_SIG_RHS, cache=True)
-def rhs_callback(t: float, y_v: Any, ydot_v: Any, user: Any) -> int:
+def _rhs_callback(t: float, y_v: Any, ydot_v: Any, user: Any) -> int:
     """CVRhsFn: ydot = f(t, y)."""
     m = carray(user, (M_SIZE,), np.int64)
     a = _args(m)
@@ -128,8 +129,7 @@ def rhs_callback(t: float, y_v: Any, ydot_v: Any, user: Any) -> int:
     return 0
 
 
-@numba.cfunc(_SIG_JAC, cache=True)
-def jacobian_callback(
+def _jacobian_callback(
     t: float, y_v: Any, fy_v: Any, jac_m: Any, user: Any, t1: Any, t2: Any, t3: Any
 ) -> int:
     """CVLsJacFn: the analytic Jacobian into the dense scratch, its band moved into
@@ -153,8 +153,7 @@ def jacobian_callback(
     return 0
 
 
-@numba.cfunc(_SIG_RHS, cache=True)
-def root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
+def _root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
     """CVRootFn: the segment's event functions g_k(y)."""
     m = carray(user, (M_SIZE,), np.int64)
     n_ev = m[M_N_EVENTS]
@@ -168,6 +167,26 @@ def root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
     out = carray(g_out, (n_ev,), np.float64)
     segment_events(ints, vals, a[1], a[2], a[3], a[9], a[15], ya, r, _vector(y_v, m), out)
     return 0
+
+
+@dataclass(frozen=True)
+class Callbacks:
+    """The three C functions (Numba cfuncs: `.address` for CVODE, `.ctypes` to call)."""
+
+    rhs: Any
+    jacobian: Any
+    root: Any
+
+
+@functools.cache
+def compiled() -> Callbacks:
+    """The callbacks, compiled or loaded from Numba's cache at first use (not at import,
+    so a command that never integrates does not pay for them)."""
+    return Callbacks(
+        numba.cfunc(_SIG_RHS, cache=True)(_rhs_callback),
+        numba.cfunc(_SIG_JAC, cache=True)(_jacobian_callback),
+        numba.cfunc(_SIG_RHS, cache=True)(_root_callback),
+    )
 
 
 def _address(a: NDArray[Any]) -> int:

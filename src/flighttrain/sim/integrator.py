@@ -82,6 +82,7 @@ class Solver:
         progress: Callable[[float], None] | None = None,
     ) -> None:
         self.lib = lib = sd.library()
+        self.callbacks = cb.compiled()
         self.tables = cb.Tables(n)
         self._counters = counters
         self._stop = interrupted if interrupted is not None else [False]
@@ -111,11 +112,11 @@ class Solver:
     def _start(self, t0: float) -> None:
         """The first segment: CVodeInit and the settings that hold for the run."""
         lib, mem, tol = self.lib, self.mem, self._tol
-        _check(lib.CVodeInit(mem, cb.rhs_callback.address, t0, self.y), "CVodeInit")
+        _check(lib.CVodeInit(mem, self.callbacks.rhs.address, t0, self.y), "CVodeInit")
         _check(lib.CVodeSetUserData(mem, self.tables.address), "CVodeSetUserData")
         _check(lib.CVodeSVtolerances(mem, tol.rtol, self.atol), "CVodeSVtolerances")
         _check(lib.CVodeSetLinearSolver(mem, self.ls, self.a), "CVodeSetLinearSolver")
-        _check(lib.CVodeSetJacFn(mem, cb.jacobian_callback.address), "CVodeSetJacFn")
+        _check(lib.CVodeSetJacFn(mem, self.callbacks.jacobian.address), "CVodeSetJacFn")
         _check(lib.CVodeSetMaxOrd(mem, tol.max_order), "CVodeSetMaxOrd")
         _check(lib.CVodeSetMaxNumSteps(mem, tol.max_steps), "CVodeSetMaxNumSteps")
         _check(lib.CVodeSetMaxStep(mem, tol.max_step), "CVodeSetMaxStep")
@@ -154,7 +155,7 @@ class Solver:
         else:
             _check(lib.CVodeReInit(mem, t0, self.y), "CVodeReInit")
         dirs = np.array(directions, dtype=np.intc)
-        _check(lib.CVodeRootInit(mem, len(dirs), cb.root_callback.address), "CVodeRootInit")
+        _check(lib.CVodeRootInit(mem, len(dirs), self.callbacks.root.address), "CVodeRootInit")
         if len(dirs):
             _check(lib.CVodeSetRootDirection(mem, dirs.ctypes.data_as(_INT_P)), "root direction")
         _check(lib.CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime")
