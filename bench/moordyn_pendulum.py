@@ -53,7 +53,7 @@ from flighttrain.sim.driver import integrate
 G = 9.80665
 MOORDYN_CFL = 0.2
 #: flighttrain tolerances tried for the matched-accuracy comparison (rtol = atol)
-TOLERANCES = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
+TOLERANCES = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7, 1e-8)
 REFERENCE_TOL = 1e-10
 #: an engineering accuracy for the second comparison: the bob to 1 mm (5e-5 of the line)
 ACCURACY_M = 1e-3

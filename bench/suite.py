@@ -85,9 +85,10 @@ def scaling(rows: list[dict[str, Any]]) -> dict[str, Any] | None:
     }
 
 
-def baseline(window: float, repeats: int) -> dict[str, Any]:
+def baseline(window: float, repeats: int, full: bool) -> dict[str, Any]:
     """The researcher baseline (BDF, and Radau as in MODEL.md sec. 11) and flighttrain on
-    the same window of descent-fast."""
+    the same window of descent-fast; with `full`, Radau and flighttrain over the whole
+    run too."""
     import reference_descent as rd
 
     scenario = cases.with_solver(cases.case("descent-fast")[0], t_end=window)
@@ -108,6 +109,21 @@ def baseline(window: float, repeats: int) -> dict[str, Any]:
             "speedup_of_flighttrain": r.wall_s / ft_wall,
         }
     out["flighttrain_real_time_factor"] = window / ft_wall
+    if full:  # Radau is quick enough for the whole descent (BDF would take hours)
+        scenario = cases.case("descent-fast")[0]
+        t_end = scenario.solver.t_end
+        ft_wall, _ = measure.timed_runs(build_model(scenario), repeats)
+        sc = scenario.solver
+        r = rd.simulate(scenario, t_end, sc.rtol, sc.atol_position, method="Radau")
+        out["Radau_full_run"] = {
+            "window_s": t_end,
+            "wall_s": r.wall_s,
+            "real_time_factor": t_end / r.wall_s,
+            "steps": r.steps,
+            "rhs_evaluations": r.nfev,
+            "flighttrain_wall_s": ft_wall,
+            "speedup_of_flighttrain": r.wall_s / ft_wall,
+        }
     return out
 
 
@@ -147,7 +163,13 @@ def targets(result: dict[str, Any]) -> list[dict[str, Any]]:
     if "baseline" in result:
         for method in ("BDF", "Radau"):
             s = result["baseline"][method]["speedup_of_flighttrain"]
-            add(f"speed-up over the {method} baseline", s, ">= 100", s >= 100.0)
+            w = result["baseline"]["window_s"]
+            add(f"speed-up over the {method} baseline, first {w:g} s", s, ">= 100", s >= 100.0)
+        full = result["baseline"].get("Radau_full_run")
+        if full:
+            s = full["speedup_of_flighttrain"]
+            w = full["window_s"]
+            add(f"speed-up over the Radau baseline, whole {w:g} s", s, ">= 100", s >= 100.0)
     sc = result.get("scaling")
     if sc:
         add(
@@ -185,7 +207,7 @@ def _print(result: dict[str, Any]) -> None:
     for t in result["targets"]:
         flag = {True: "met", False: "NOT met", None: "n/a"}[t["met"]]
         value = "-" if t["measured"] is None else f"{t['measured']:.3g}"
-        print(f"  {t['target']:<44}{value:>10}  (goal {t['goal']}) {flag}")
+        print(f"  {t['target']:<50}{value:>10}  (goal {t['goal']}) {flag}")
 
 
 def main(argv: list[str]) -> int:
@@ -207,7 +229,7 @@ def main(argv: list[str]) -> int:
     ]
     result["scaling"] = scaling(result["cases"])
     if "baseline" in names:
-        result["baseline"] = baseline(1.0 if a.quick else BASELINE_WINDOW, repeats)
+        result["baseline"] = baseline(1.0 if a.quick else BASELINE_WINDOW, repeats, not a.quick)
     if "moordyn" in names:
         segs = (10, 20) if a.quick else MOORDYN_SEGMENTS
         result["moordyn"] = moordyn(segs, 5.0 if a.quick else MOORDYN_WINDOW, repeats)

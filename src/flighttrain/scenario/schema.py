@@ -402,7 +402,7 @@ class TimelineEvent(_Strict):
 
 
 class Solver(_Strict):
-    """Integration settings (CVODE BDF through scikit-sundae)."""
+    """Integration settings (CVODE BDF, sim/integrator.py)."""
 
     t_end: Positive  #: [s]
     output_rate: Positive = 50.0  #: samples per second [Hz]
