@@ -18,8 +18,27 @@ from flighttrain.scenario.load import scenario_to_toml
 from flighttrain.sim.driver import Run
 
 
+def _variable(dims: tuple[str, ...], data: NDArray[Any], attrs: dict[str, str]) -> xr.Variable:
+    """An xarray Variable of a NumPy array, built without importing dask.array.
+
+    xarray's normal path (`as_compatible_data`) asks whether the data is a dask array
+    and, with dask installed, imports dask.array to find out: about 0.2-0.3 s of a
+    fresh process's first run, for a run that has no dask array. For a plain ndarray
+    whose dtype that path would not convert (object and datetime kinds) it returns the
+    array unchanged, so `fastpath=True` builds the same Variable without the question.
+    """
+    arr = np.asarray(data)
+    fast = type(arr) is np.ndarray and arr.dtype.kind not in "OMm"
+    return xr.Variable(dims, arr, attrs=attrs, fastpath=fast)
+
+
 def _var(dims: tuple[str, ...], data: NDArray[Any], units: str, long_name: str) -> xr.Variable:
-    return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
+    return _variable(dims, data, {"units": units, "long_name": long_name})
+
+
+def _labels(dim: str, labels: list[str]) -> xr.Variable:
+    """A coordinate of string labels along `dim`."""
+    return _variable((dim,), np.array(labels, dtype=str), {})
 
 
 def build_dataset(model: Model, run: Run) -> xr.Dataset:
@@ -68,7 +87,7 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
                 "m",
                 "node positions at each event, located by the root finder",
             ),
-            "event_reason": xr.Variable(
+            "event_reason": _variable(
                 ("event",),
                 np.array([e.reason for e in run.events], dtype=str),
                 {"long_name": "why"},
@@ -79,7 +98,7 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "node_name": _var(
                 ("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"
             ),
-            "axis": ("axis", np.array(["x", "y", "z"])),
+            "axis": _labels("axis", ["x", "y", "z"]),
             "link_name": _var(
                 ("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"
             ),
@@ -124,9 +143,8 @@ def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
     o = int(model.layout.node_offset[-1])
     q = run.y[:, o + chute.PS_QUAT : o + chute.PS_QUAT + 4]
     if "quaternion_component" not in ds.coords:
-        ds.coords["quaternion_component"] = (
-            "quaternion_component",
-            np.array(["q0", "q1", "q2", "q3"]),
+        ds.coords["quaternion_component"] = _labels(
+            "quaternion_component", ["q0", "q1", "q2", "q3"]
         )
     ds["parachute_quaternion"] = _var(
         ("time", "quaternion_component"), q, "1", "parachute attitude, scalar first, P to N"
@@ -143,7 +161,7 @@ def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
 def _add_timeline(ds: xr.Dataset, model: Model, run: Run) -> None:
     """Flight phases and the deployment checks (results/deployment.py)."""
     names = [p for p, _ in run.phases]
-    ds.coords["phase"] = ("phase", np.array(names, dtype=str))
+    ds.coords["phase"] = _labels("phase", names)
     ds["phase_start"] = _var(
         ("phase",), np.array([t0 for _, t0 in run.phases]), "s", "start of the flight phase"
     )
@@ -163,7 +181,7 @@ def _add_ripstitch(ds: xr.Dataset, model: Model, run: Run, tensions: NDArray[np.
     """Ripstitch variables (results/ripstitch.py), with units."""
     r = ripstitch_series(model, run.y, tensions, run.link_state)
     names = [model.link_names[j].split("[")[0] for j in r.links]
-    ds.coords["ripstitch"] = ("ripstitch", np.array(names, dtype=str))
+    ds.coords["ripstitch"] = _labels("ripstitch", names)
     dims = ("time", "ripstitch")
     ds["ripstitch_link"] = _var(
         ("ripstitch",), np.array(r.links, dtype=np.int32), "1", "link index"
@@ -189,9 +207,9 @@ def _add_gondola(ds: xr.Dataset, model: Model, run: Run) -> None:
     """Rigid-gondola variables (results/pointing.py), with units."""
     g = gondola_series(model, run)
     t3 = ("time", "body_axis")
-    ds.coords["body_axis"] = ("body_axis", np.array(["b1", "b2", "b3"]))
-    ds.coords["quaternion_component"] = ("quaternion_component", np.array(["q0", "q1", "q2", "q3"]))
-    ds.coords["gimbal"] = ("gimbal", np.array(["theta", "phi"]))
+    ds.coords["body_axis"] = _labels("body_axis", ["b1", "b2", "b3"])
+    ds.coords["quaternion_component"] = _labels("quaternion_component", ["q0", "q1", "q2", "q3"])
+    ds.coords["gimbal"] = _labels("gimbal", ["theta", "phi"])
     ds["gondola_quaternion"] = _var(
         ("time", "quaternion_component"),
         g.quaternion,
