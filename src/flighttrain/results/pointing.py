@@ -52,6 +52,8 @@ def gondola_series(model: Model, run: Run) -> GondolaSeries:
     cmd = np.zeros(5)
     gen = np.zeros(gd.N_SPEEDS)
     ydot = np.zeros(model.layout.size)
+    bore = np.zeros((n, 3))
+    los = np.zeros((n, 3))
     out_err = np.zeros(n)
     out_ang = np.zeros(n)
     out_cmd = np.zeros(n)
@@ -70,11 +72,8 @@ def gondola_series(model: Model, run: Run) -> GondolaSeries:
         rhs(float(run.t[k]), y, ydot, *args)
         gd.rigid_system(y, o, model.gon_f, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, gw, jtmp)
         pos, vel, c1 = ct.camera_kinematics(y, o, model.gon_f, gw)
-        los, _, _ = ct.camera_command(float(run.t[k]), ctl_f, pos, vel, (0.0, 0.0, 0.0))
-        bore = gw[gd.GW_R : gd.GW_R + 3, :3] @ np.array(c1)
-        out_err[k] = np.arctan2(np.linalg.norm(np.cross(bore, los)), bore @ np.array(los))
-        out_ang[k] = np.degrees(np.arctan2(bore[2], bore[0]))
-        out_cmd[k] = np.degrees(np.arctan2(los[2], los[0]))
+        los[k] = ct.camera_command(float(run.t[k]), ctl_f, pos, vel, (0.0, 0.0, 0.0))[0]
+        bore[k] = gw[gd.GW_R : gd.GW_R + 3, :3] @ np.array(c1)
         if mode == ct.MODE_CONTINUOUS:
             cmd[:] = args[GW_ARG][gd.GW_ROWS + 3, :5]  # what the rhs call above commanded
         elif mode == ct.MODE_HELD and held_t is not None and held_tau is not None:
@@ -94,6 +93,13 @@ def gondola_series(model: Model, run: Run) -> GondolaSeries:
             )
         wheel[k] = gen[6:9] + fric
         gimbal[k] = gen[9:11]
+    # np.cross of the (n, 3) rows does per row what it does to one row, in a tenth of
+    # the time; the norm and dot stay per row, as sqrt(x . x) of one vector
+    normal = np.cross(bore, los)
+    for k in range(n):
+        out_err[k] = np.arctan2(np.linalg.norm(normal[k]), bore[k] @ los[k])
+        out_ang[k] = np.degrees(np.arctan2(bore[k, 2], bore[k, 0]))
+        out_cmd[k] = np.degrees(np.arctan2(los[k, 2], los[k, 0]))
     q = run.y[:, o + gd.RS_QUAT : o + gd.RS_QUAT + 4]
     return GondolaSeries(
         quaternion=q / np.linalg.norm(q, axis=1, keepdims=True),
