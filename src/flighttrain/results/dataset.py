@@ -3,8 +3,10 @@
 from typing import Any
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 from numpy.typing import NDArray
+from xarray.indexes import PandasIndex
 
 from flighttrain import __version__
 from flighttrain.model import layout as lay
@@ -36,9 +38,20 @@ def _var(dims: tuple[str, ...], data: NDArray[Any], units: str, long_name: str) 
     return _variable(dims, data, {"units": units, "long_name": long_name})
 
 
-def _labels(dim: str, labels: list[str]) -> xr.Variable:
-    """A coordinate of string labels along `dim`."""
-    return _variable((dim,), np.array(labels, dtype=str), {})
+def _dimension(
+    dim: str, values: NDArray[Any], attrs: dict[str, str]
+) -> tuple[xr.Variable, PandasIndex]:
+    """The dimension coordinate `dim` and its index, as xarray makes them by default but
+    from a pandas Index: cast from an ndarray, the index passes a dask check that
+    imports dask (0.1 s of a fresh process)."""
+    index = PandasIndex(pd.Index(values), dim, coord_dtype=values.dtype)
+    return index.create_variables({dim: _variable((dim,), values, attrs)})[dim], index
+
+
+def _labels(dim: str, labels: list[str]) -> xr.Coordinates:
+    """A dimension coordinate of string labels, to add with `ds.coords.update`."""
+    var, index = _dimension(dim, np.array(labels, dtype=str), {})
+    return xr.Coordinates({dim: var}, indexes={dim: index})
 
 
 def build_dataset(model: Model, run: Run) -> xr.Dataset:
@@ -48,6 +61,8 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
     tensions = diag.link_tensions(model, y, run.link_active, run.link_state)
     names = [e.name for e in run.events]
     top = diag.swing_top_node(model)
+    time, time_index = _dimension("time", t, {"units": "s", "long_name": "time"})
+    axis, axis_index = _dimension("axis", np.array(["x", "y", "z"]), {})
     ds = xr.Dataset(
         data_vars={
             "node_position": _var(
@@ -93,17 +108,20 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
                 {"long_name": "why"},
             ),
         },
-        coords={
-            "time": _var(("time",), t, "s", "time"),
-            "node_name": _var(
-                ("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"
-            ),
-            "axis": _labels("axis", ["x", "y", "z"]),
-            "link_name": _var(
-                ("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"
-            ),
-            "event_name": _var(("event",), np.array(names, dtype=str), "1", "event"),
-        },
+        coords=xr.Coordinates(
+            {
+                "time": time,
+                "node_name": _var(
+                    ("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"
+                ),
+                "axis": axis,
+                "link_name": _var(
+                    ("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"
+                ),
+                "event_name": _var(("event",), np.array(names, dtype=str), "1", "event"),
+            },
+            indexes={"time": time_index, "axis": axis_index},
+        ),
         attrs={
             "title": f"flighttrain run of {model.scenario.name}",
             "flighttrain_version": __version__,
@@ -143,9 +161,7 @@ def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
     o = int(model.layout.node_offset[-1])
     q = run.y[:, o + chute.PS_QUAT : o + chute.PS_QUAT + 4]
     if "quaternion_component" not in ds.coords:
-        ds.coords["quaternion_component"] = _labels(
-            "quaternion_component", ["q0", "q1", "q2", "q3"]
-        )
+        ds.coords.update(_labels("quaternion_component", ["q0", "q1", "q2", "q3"]))
     ds["parachute_quaternion"] = _var(
         ("time", "quaternion_component"), q, "1", "parachute attitude, scalar first, P to N"
     )
@@ -161,7 +177,7 @@ def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
 def _add_timeline(ds: xr.Dataset, model: Model, run: Run) -> None:
     """Flight phases and the deployment checks (results/deployment.py)."""
     names = [p for p, _ in run.phases]
-    ds.coords["phase"] = _labels("phase", names)
+    ds.coords.update(_labels("phase", names))
     ds["phase_start"] = _var(
         ("phase",), np.array([t0 for _, t0 in run.phases]), "s", "start of the flight phase"
     )
@@ -181,7 +197,7 @@ def _add_ripstitch(ds: xr.Dataset, model: Model, run: Run, tensions: NDArray[np.
     """Ripstitch variables (results/ripstitch.py), with units."""
     r = ripstitch_series(model, run.y, tensions, run.link_state)
     names = [model.link_names[j].split("[")[0] for j in r.links]
-    ds.coords["ripstitch"] = _labels("ripstitch", names)
+    ds.coords.update(_labels("ripstitch", names))
     dims = ("time", "ripstitch")
     ds["ripstitch_link"] = _var(
         ("ripstitch",), np.array(r.links, dtype=np.int32), "1", "link index"
@@ -207,9 +223,9 @@ def _add_gondola(ds: xr.Dataset, model: Model, run: Run) -> None:
     """Rigid-gondola variables (results/pointing.py), with units."""
     g = gondola_series(model, run)
     t3 = ("time", "body_axis")
-    ds.coords["body_axis"] = _labels("body_axis", ["b1", "b2", "b3"])
-    ds.coords["quaternion_component"] = _labels("quaternion_component", ["q0", "q1", "q2", "q3"])
-    ds.coords["gimbal"] = _labels("gimbal", ["theta", "phi"])
+    ds.coords.update(_labels("body_axis", ["b1", "b2", "b3"]))
+    ds.coords.update(_labels("quaternion_component", ["q0", "q1", "q2", "q3"]))
+    ds.coords.update(_labels("gimbal", ["theta", "phi"]))
     ds["gondola_quaternion"] = _var(
         ("time", "quaternion_component"),
         g.quaternion,
