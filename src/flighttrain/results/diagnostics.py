@@ -85,12 +85,26 @@ def balloon_radius(
     table = model.bal_f if bal_f is None or len(bal_f) == 0 else bal_f
     bi = model.bal_i[0]
     o = model.layout.node_offset[bi[lay.BI_NODE]]
-    return np.array(
-        [
-            balloon_properties(tk, yk[o + 2], yk[o + 5], bi, table[0], model.infl, model.atm)[0]
-            for tk, yk in zip(t, y, strict=True)
-        ]
-    )
+    out = np.empty(len(t))
+    _radii(t, y[:, o + 2], y[:, o + 5], bi, table[0], model.infl, model.atm, out)
+    return out
+
+
+@jit
+def _radii(
+    t: NDArray[np.float64],
+    h: NDArray[np.float64],
+    vz: NDArray[np.float64],
+    bi: NDArray[np.int64],
+    bf: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """out[k] = the radius `balloon_properties` gives at sample k [m] (one compiled loop:
+    a Python call per sample costs more than the sample)."""
+    for k in range(len(t)):
+        out[k] = balloon_properties(t[k], h[k], vz[k], bi, bf, infl, atm)[0]
 
 
 def swing_top_node(model: Model) -> int:
@@ -121,5 +135,18 @@ def wind_at_node(
 ) -> NDArray[np.float64]:
     """Wind velocity (n_samples, 3) [m/s] at a node's altitude, read from the same
     compiled table as the forces (model.wind_field)."""
-    z = y[:, model.layout.node_offset[node] + 2]
-    return np.array([wind(model.wind, float(tk), float(zk)) for tk, zk in zip(t, z, strict=True)])
+    out = np.empty((len(t), 3))
+    _winds(model.wind, t, y[:, model.layout.node_offset[node] + 2], out)
+    return out
+
+
+@jit
+def _winds(
+    wt: NDArray[np.float64],
+    t: NDArray[np.float64],
+    z: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """out[k] = the wind `wind` gives at (t[k], z[k]) [m/s], in one compiled loop."""
+    for k in range(len(t)):
+        out[k, 0], out[k, 1], out[k, 2] = wind(wt, t[k], z[k])
