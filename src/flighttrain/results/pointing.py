@@ -64,16 +64,12 @@ def gondola_series(model: Model, run: Run) -> GondolaSeries:
     held_t = getattr(run, "control_times", None)
     held_tau = getattr(run, "control_torques", None)
     mode = ctl_f[ct.CF_MODE]
-    # the solver hands rhs a read-only y: so does this loop, which then runs the rhs
-    # code already loaded instead of loading a second specialisation (18 ms)
-    y_read_only = run.y.view()
-    y_read_only.flags.writeable = False
     for k in range(n):
         y = run.y[k]
         link_f = model.link_f.copy()
         link_f[:, lay.L_ACTIVE] = run.link_active[k].astype(float)
         args = model.args(link_f, ctl_f)
-        rhs(float(run.t[k]), y_read_only[k], ydot, *args)
+        rhs(float(run.t[k]), y, ydot, *args)
         gd.rigid_system(y, o, model.gon_f, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, gw, jtmp)
         pos, vel, c1 = ct.camera_kinematics(y, o, model.gon_f, gw)
         los[k] = ct.camera_command(float(run.t[k]), ctl_f, pos, vel, (0.0, 0.0, 0.0))[0]
