@@ -28,7 +28,7 @@ import measure
 from flighttrain.model.build import Model, build_model
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
-from flighttrain.model.jacobian import jacobian
+from flighttrain.model.jacobian import jacobian, jacobian_add
 from flighttrain.scenario.load import load_scenario
 from flighttrain.sim.driver import integrate
 
@@ -44,7 +44,7 @@ def _kernel_loop(n, t, y, ydot, *args):  # type: ignore[no-untyped-def]
 @numba.njit(cache=False)
 def _jacobian_loop(n, t, y, jac, *args):  # type: ignore[no-untyped-def]
     for _ in range(n):
-        jacobian(t, y, jac, *args)
+        jacobian_add(t, y, jac, *args)  # what the C callback calls (it zeroes the band)
 
 
 def _per_call(fn: Any, calls: int) -> float:

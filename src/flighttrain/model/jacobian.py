@@ -9,6 +9,7 @@ tests/model/test_jacobian.py checks the tether blocks against finite differences
 """
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,35 +50,11 @@ def _drag_block(
             jac[o + 3 + r, o + 3 + c] -= k * d
 
 
-@jit
-def jacobian(
-    t: float,
-    y: NDArray[np.float64],
-    jac: NDArray[np.float64],
-    node_f: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    bal_i: NDArray[np.int64],
-    bal_f: NDArray[np.float64],
-    infl: NDArray[np.float64],
-    atm: NDArray[np.float64],
-    wind_tab: NDArray[np.float64],
-    gon_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    wwin: NDArray[np.float64],
-    work: NDArray[np.float64],
-    ya: NDArray[np.float64],
-    gw: NDArray[np.float64],
-    par_f: NDArray[np.float64],
-) -> None:
+def jacobian(t: float, y: NDArray[np.float64], jac: NDArray[np.float64], *args: Any) -> None:
     """Fill the dense (n, n) array jac (only the band is read by a band solver): zero it,
-    then `jacobian_add`."""
+    then `jacobian_add` with the model arguments `args` (`Model.args`)."""
     jac[:, :] = 0.0
-    jacobian_add(
-        t, y, jac, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm, wind_tab, gon_f,
-        ctl_f, wwin, work, ya, gw, par_f,
-    )  # fmt: skip
+    jacobian_add(t, y, jac, *args)
 
 
 @jit
