@@ -490,12 +490,13 @@ class _Integration:
             self.run.complete = False
             self.run.message = f"interrupted by the user at t = {self.t:.6g} s"
             self.running = False
-        elif step.event is not None:
-            if step.event >= len(base):
-                _, i, j = tl_watch[step.event - len(base)]
-                self.advance_timeline(hit=(i, j))
-            else:
-                self.on_event(watched[step.event])
+        else:  # every root located at this time (two can meet), the topology's first
+            for k in step.events:
+                if k >= len(base):
+                    _, i, j = tl_watch[k - len(base)]
+                    self.advance_timeline(hit=(i, j))
+                else:
+                    self.on_event(watched[k])
 
     def finish(self) -> Run:
         self.solver.close()

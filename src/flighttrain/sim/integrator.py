@@ -46,6 +46,8 @@ class Advance:
     event: int | None  #: index of the event that stopped it
     message: str
     interrupted: bool = False  #: stopped by Ctrl-C (the last two rows are one sample)
+    #: every event that fired at that time (two roots can meet); `event` is the first
+    events: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -61,16 +63,20 @@ class Tolerances:
 
 class Solver:
     """CVODE for one run of n states: the SUNDIALS objects are made once and freed by
-    `close` (or on leaving a `with` block); every segment re-initialises them.
+    `close` (or on leaving a `with` block, or when the Solver is collected); every
+    segment re-initialises them.
 
     Every event of a segment is terminal, located in the direction `directions[k]`
-    (-1 falling, +1 rising, 0 either). A Ctrl-C (Python runs its handler, which sets
-    `interrupted[0]`, when CVODE returns at the next output time) ends the segment there,
-    so what was computed is kept. `progress(t)` is called after the output time at which
-    every further PROGRESS_EVERY steps were done.
+    (-1 falling, +1 rising, 0 either). CVODE is called for at most CHUNK steps at a
+    time: between two calls the solver checks for a Ctrl-C (Python runs its handler,
+    which sets `interrupted[0]`, only between C calls), for the run's step budget
+    (`Tolerances.max_steps`) and calls `progress(t)` after every further PROGRESS_EVERY
+    steps. An interrupt ends the segment there, so what was computed is kept.
     """
 
     PROGRESS_EVERY = 2000
+    #: steps per CVode call (0.5-5 ms of work): how soon a Ctrl-C or the budget is seen
+    CHUNK = 500
 
     def __init__(
         self,
@@ -81,6 +87,8 @@ class Solver:
         interrupted: list[bool] | None = None,
         progress: Callable[[float], None] | None = None,
     ) -> None:
+        if len(tol.atol) != n:
+            raise ValueError(f"atol has {len(tol.atol)} entries for {n} states")
         self.lib = lib = sd.library()
         self.callbacks = cb.compiled()
         self.tables = cb.Tables(n)
@@ -88,37 +96,38 @@ class Solver:
         self._stop = interrupted if interrupted is not None else [False]
         self._progress = progress
         self._started = False
-        self.ctx = ctypes.c_void_p()
-        _check(lib.SUNContext_Create(0, ctypes.byref(self.ctx)), "SUNContext_Create")
-        lib.SUNContext_ClearErrHandlers(self.ctx)  # failures come back as return flags
-        self.y = lib.N_VNew_Serial(n, self.ctx)
-        self.atol = lib.N_VNew_Serial(n, self.ctx)
-        self.y_np = sd.vector_array(lib, self.y, n)
-        sd.vector_array(lib, self.atol, n)[:] = tol.atol
+        self._allowed = 0  #: CVODE's current per-call step limit
+        self._tol = tol
+        h = self._handles = _Handles()
+        self._free = weakref.finalize(self, _free, lib, h)  # whatever gets made is freed
+        _check(lib.SUNContext_Create(0, ctypes.byref(h.ctx)), "SUNContext_Create")
+        lib.SUNContext_ClearErrHandlers(h.ctx)  # failures come back as return flags
+        h.y = _made(lib.N_VNew_Serial(n, h.ctx), "N_VNew_Serial")
+        h.atol = _made(lib.N_VNew_Serial(n, h.ctx), "N_VNew_Serial")
+        self.y_np = sd.vector_array(lib, h.y, n)
+        sd.vector_array(lib, h.atol, n)[:] = tol.atol
         ml, mu = bandwidth
-        self.a = lib.SUNBandMatrix(n, mu, ml, self.ctx)
-        self.ls = lib.SUNLinSol_Band(self.y, self.a, self.ctx)
-        self.mem = ctypes.c_void_p(lib.CVodeCreate(sd.CV_BDF, self.ctx))
+        h.a = _made(lib.SUNBandMatrix(n, mu, ml, h.ctx), "SUNBandMatrix")
+        h.ls = _made(lib.SUNLinSol_Band(h.y, h.a, h.ctx), "SUNLinSol_Band")
+        h.mem.value = _made(lib.CVodeCreate(sd.CV_BDF, h.ctx), "CVodeCreate")
         table = self.tables.table
         table[cb.M_NV_OFF], table[cb.M_BAND_OFF] = lib.nvector_data_offset, lib.band_data_offset
-        table[cb.M_LDIM] = lib.SUNBandMatrix_LDim(self.a)
-        table[cb.M_SMU] = lib.SUNBandMatrix_StoredUpperBandwidth(self.a)
+        table[cb.M_LDIM] = lib.SUNBandMatrix_LDim(h.a)
+        table[cb.M_SMU] = lib.SUNBandMatrix_StoredUpperBandwidth(h.a)
         table[cb.M_ML], table[cb.M_MU] = ml, mu
-        self._tol = tol
-        self._free = weakref.finalize(
-            self, _free, lib, self.mem, self.ls, self.a, self.y, self.atol, self.ctx
-        )
 
     def _start(self, t0: float) -> None:
         """The first segment: CVodeInit and the settings that hold for the run."""
-        lib, mem, tol = self.lib, self.mem, self._tol
-        _check(lib.CVodeInit(mem, self.callbacks.rhs.address, t0, self.y), "CVodeInit")
+        lib, h, tol = self.lib, self._handles, self._tol
+        mem = h.mem
+        _check(lib.CVodeInit(mem, self.callbacks.rhs.address, t0, h.y), "CVodeInit")
         _check(lib.CVodeSetUserData(mem, self.tables.address), "CVodeSetUserData")
-        _check(lib.CVodeSVtolerances(mem, tol.rtol, self.atol), "CVodeSVtolerances")
-        _check(lib.CVodeSetLinearSolver(mem, self.ls, self.a), "CVodeSetLinearSolver")
-        _check(lib.CVodeSetJacFn(mem, self.callbacks.jacobian.address), "CVodeSetJacFn")
+        _check(lib.CVodeSVtolerances(mem, tol.rtol, h.atol), "CVodeSVtolerances")
+        _check(lib.CVodeSetLinearSolver(mem, h.ls, h.a), "CVodeSetLinearSolver", linear=True)
+        _check(lib.CVodeSetJacFn(mem, self.callbacks.jacobian.address), "CVodeSetJacFn", True)
         _check(lib.CVodeSetMaxOrd(mem, tol.max_order), "CVodeSetMaxOrd")
-        _check(lib.CVodeSetMaxNumSteps(mem, tol.max_steps), "CVodeSetMaxNumSteps")
+        _check(lib.CVodeSetMaxNumSteps(mem, self.CHUNK), "CVodeSetMaxNumSteps")
+        self._allowed = self.CHUNK
         _check(lib.CVodeSetMaxStep(mem, tol.max_step), "CVodeSetMaxStep")
         lib.CVodeSetNoInactiveRootWarn(mem)
         self._started = True
@@ -130,7 +139,7 @@ class Solver:
         self.close()
 
     def close(self) -> None:
-        """Free the SUNDIALS objects (once; also done when the Solver is collected)."""
+        """Free the SUNDIALS objects (once)."""
         self._free()
 
     def run(
@@ -147,18 +156,23 @@ class Solver:
         event rows `events` (`events.event_table`): integrate to t_stop, returning the
         state at each of `times` (those strictly between t0 and t_stop) on the way,
         stopping early at an event, an interrupt or a failure."""
-        lib, mem = self.lib, self.mem
+        if not self._free.alive:
+            raise sd.SundialsError("the solver is closed")
+        if len(directions) != len(events[1]):
+            raise ValueError(f"{len(events[1])} events but {len(directions)} directions")
+        lib, h = self.lib, self._handles
         self.tables.bind(args, *events)
         self.y_np[:] = y0
         if not self._started:
             self._start(t0)
         else:
-            _check(lib.CVodeReInit(mem, t0, self.y), "CVodeReInit")
-        dirs = np.array(directions, dtype=np.intc)
-        _check(lib.CVodeRootInit(mem, len(dirs), self.callbacks.root.address), "CVodeRootInit")
+            _check(lib.CVodeReInit(h.mem, t0, h.y), "CVodeReInit")
+        dirs = np.array(directions, dtype=np.intc)  # CVODE copies them
+        root = self.callbacks.root.address
+        _check(lib.CVodeRootInit(h.mem, len(dirs), root), "CVodeRootInit")
         if len(dirs):
-            _check(lib.CVodeSetRootDirection(mem, dirs.ctypes.data_as(_INT_P)), "root direction")
-        _check(lib.CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime")
+            _check(lib.CVodeSetRootDirection(h.mem, dirs.ctypes.data_as(_INT_P)), "root direction")
+        _check(lib.CVodeSetStopTime(h.mem, t_stop), "CVodeSetStopTime")
         self._counters.segments += 1
         inside = times[(times > t0) & (times < t_stop)]
         try:
@@ -166,41 +180,67 @@ class Solver:
         finally:
             self._count()
 
+    def _allow(self, steps: int) -> None:
+        """Let the next CVode call take at most `steps` (>= 1) internal steps."""
+        if steps != self._allowed:
+            _check(self.lib.CVodeSetMaxNumSteps(self._handles.mem, steps), "max steps")
+            self._allowed = steps
+
     def _steps(self) -> int:
         n = ctypes.c_long()
-        self.lib.CVodeGetNumSteps(self.mem, ctypes.byref(n))
+        self.lib.CVodeGetNumSteps(self._handles.mem, ctypes.byref(n))
         return n.value
 
     def _count(self) -> None:
         """Add the segment's work to the counters (CVODE resets its own at a restart)."""
-        lib, c, n = self.lib, self._counters, ctypes.c_long()
+        lib, c, n, mem = self.lib, self._counters, ctypes.c_long(), self._handles.mem
         c.steps += self._steps()
-        lib.CVodeGetNumRhsEvals(self.mem, ctypes.byref(n))
+        lib.CVodeGetNumRhsEvals(mem, ctypes.byref(n))
         c.rhs_evaluations += n.value
-        lib.CVodeGetNumJacEvals(self.mem, ctypes.byref(n))
+        lib.CVodeGetNumJacEvals(mem, ctypes.byref(n))
         c.jacobian_evaluations += n.value
 
     def _advance(self, outputs: list[float], t0: float, t_stop: float, n_ev: int) -> Advance:
-        lib = self.lib
+        lib, mem, y = self.lib, self._handles.mem, self._handles.y
         t_out = np.empty(len(outputs) + 1)
         y_out = np.empty((len(outputs) + 1, len(self.y_np)))
         k = 0
         t_ret = ctypes.c_double(t0)
-        event: int | None = None
+        hits: tuple[int, ...] = ()
         ok, message, interrupted = True, "", False
-        every, base = self.PROGRESS_EVERY, self._counters.steps
+        every, base, budget = self.PROGRESS_EVERY, self._counters.steps, self._tol.max_steps
         reported = base // every
-        for tout in outputs:
-            flag = lib.CVode(self.mem, tout, self.y, ctypes.byref(t_ret), sd.CV_NORMAL)
+        i, steps = 0, base
+        while i < len(outputs):
+            if steps >= budget:  # the run's budget is used up: stop where it got to
+                t_out[k], y_out[k] = t_ret.value, self.y_np
+                k += 1
+                ok, message = False, sd.MESSAGES[sd.CV_TOO_MUCH_WORK]
+                break
+            self._allow(min(self.CHUNK, budget - steps))
+            tout = outputs[i]
+            flag = lib.CVode(mem, tout, y, ctypes.byref(t_ret), sd.CV_NORMAL)
+            steps = base + self._steps()
+            if self._progress is not None and steps // every > reported:
+                reported = steps // every
+                self._progress(t_ret.value)
+            if flag == sd.CV_TOO_MUCH_WORK:  # a chunk of steps done, tout not reached yet
+                if self._stop[0]:
+                    t_out[k], y_out[k] = t_ret.value, self.y_np
+                    k += 1
+                    interrupted = True
+                    break
+                continue
             t_out[k], y_out[k] = t_ret.value, self.y_np
             k += 1
+            i += 1
             if flag < 0:
                 ok, message = False, sd.MESSAGES.get(flag, f"CVODE flag {flag}")
                 break
             if flag == sd.CV_ROOT_RETURN:
                 found = np.zeros(n_ev, dtype=np.intc)
-                lib.CVodeGetRootInfo(self.mem, found.ctypes.data_as(_INT_P))
-                event = int(np.flatnonzero(found)[0])
+                lib.CVodeGetRootInfo(mem, found.ctypes.data_as(_INT_P))
+                hits = tuple(int(e) for e in np.flatnonzero(found))
                 break
             if flag == sd.CV_TSTOP_RETURN or tout >= t_stop:
                 break
@@ -209,23 +249,44 @@ class Solver:
                 k += 1
                 interrupted = True
                 break
-            if self._progress is not None and (base + self._steps()) // every > reported:
-                reported = (base + self._steps()) // every
-                self._progress(t_ret.value)
-        return Advance(t_out[:k], y_out[:k], ok, event, message, interrupted)
+        event = hits[0] if hits else None
+        return Advance(t_out[:k], y_out[:k], ok, event, message, interrupted, hits)
 
 
-def _free(
-    lib: sd.Library, mem: ctypes.c_void_p, ls: int, a: int, y: int, atol: int, ctx: ctypes.c_void_p
-) -> None:
-    lib.CVodeFree(ctypes.byref(mem))
-    lib.SUNLinSolFree(ls)
-    lib.SUNMatDestroy(a)
-    lib.N_VDestroy(y)
-    lib.N_VDestroy(atol)
-    lib.SUNContext_Free(ctypes.byref(ctx))
+class _Handles:
+    """The SUNDIALS objects of a Solver (None until made)."""
+
+    def __init__(self) -> None:
+        self.ctx = ctypes.c_void_p()
+        self.mem = ctypes.c_void_p()
+        self.y: int | None = None
+        self.atol: int | None = None
+        self.a: int | None = None
+        self.ls: int | None = None
 
 
-def _check(flag: int, what: str) -> None:
+def _free(lib: sd.Library, h: _Handles) -> None:
+    if h.mem.value:
+        lib.CVodeFree(ctypes.byref(h.mem))
+    if h.ls:
+        lib.SUNLinSolFree(h.ls)
+    if h.a:
+        lib.SUNMatDestroy(h.a)
+    for v in (h.y, h.atol):
+        if v:
+            lib.N_VDestroy(v)
+    if h.ctx.value:
+        lib.SUNContext_Free(ctypes.byref(h.ctx))
+
+
+def _made(handle: int | None, what: str) -> int:
+    if not handle:
+        raise sd.SundialsError(f"{what} returned NULL (out of memory?)")
+    return handle
+
+
+def _check(flag: int, what: str, linear: bool = False) -> None:
+    """Raise on a negative return flag; `linear`: a CVLS function, whose flags differ."""
     if flag < 0:
-        raise sd.SundialsError(f"{what} failed: {sd.MESSAGES.get(flag, f'flag {flag}')}")
+        why = f"flag {flag}" if linear else sd.MESSAGES.get(flag, f"flag {flag}")
+        raise sd.SundialsError(f"{what} failed: {why}")

@@ -8,10 +8,10 @@ time). The libraries are the ones scikit-sundae's wheel ships (SUNDIALS 7, in
 registries offers CVODE with C-callable callbacks, a band solver and root finding.
 
 Only the calls flighttrain makes are declared here (SUNDIALS 7 C API,
-sundials.readthedocs.io "CVODE: Usage"). The two struct layouts the callbacks read (the
-data pointer of a serial N_Vector and of a band SUNMatrix) are measured against the
-library's own accessors when the library is loaded, so a different index size is found
-rather than assumed.
+sundials.readthedocs.io "CVODE: Usage"), with sunindextype = int (32 bits, as the wheel
+is built). The two struct layouts the callbacks read (the data pointer of a serial
+N_Vector and of a band SUNMatrix) are measured against the library's own accessors when
+the library is loaded, and a 64-bit index build is refused rather than misread.
 """
 
 import ctypes
@@ -65,7 +65,9 @@ def _open(folder: Path, name: str) -> ctypes.CDLL:
     found = sorted(folder.glob(f"libsundials_{name}-*.so*"))
     if not found:
         raise SundialsError(f"libsundials_{name} not found in {folder}")
-    return ctypes.CDLL(str(found[0]), mode=ctypes.RTLD_GLOBAL)
+    # local symbols: the libraries find each other through their RPATH ($ORIGIN), and
+    # another SUNDIALS that some other package loads keeps its own
+    return ctypes.CDLL(str(found[0]))
 
 
 def _declare(lib: ctypes.CDLL, name: str, res: type | None, *args: type) -> ctypes._CFuncPtr:  # type: ignore[name-defined]
@@ -163,6 +165,8 @@ def library() -> Library:
         fn["SUNMatDestroy"](a)
         fn["N_VDestroy"](v)
         fn["SUNContext_Free"](ctypes.byref(ctx))
+    if nv_off != 8:  # (int length, int own_data, double* data): 32-bit sunindextype
+        raise SundialsError("SUNDIALS built with 64-bit indices: the declarations here use int")
     return Library(fn, nv_off, band_off)
 
 

@@ -1,0 +1,79 @@
+"""The CVODE wrapper (sim/integrator.Solver) at its edges: roots that meet, the run's
+step budget and Ctrl-C inside a long output interval, and misuse refused before it can
+touch freed or too-small memory."""
+
+import os
+import signal
+
+import numpy as np
+import pytest
+
+from flighttrain.model.build import build_model
+from flighttrain.model.initial import initial_state
+from flighttrain.scenario.load import load_scenario
+from flighttrain.sim import events as ev
+from flighttrain.sim import sundials as sd
+from flighttrain.sim.driver import bandwidth, integrate, tolerances
+from flighttrain.sim.integrator import Counters, Solver
+
+
+def _solver() -> tuple[Solver, tuple[np.ndarray, ...], np.ndarray]:
+    model = build_model(load_scenario("descent-fast"))
+    solver = Solver(model.layout.size, tolerances(model), bandwidth(model), Counters())
+    return solver, model.args(), initial_state(model)
+
+
+def test_two_roots_at_once_are_both_reported() -> None:
+    solver, args, y0 = _solver()
+    z0 = float(y0[2])
+    # the same condition twice: the gondola 0.5 m lower than it starts, falling
+    rows = [ev.Event(n, ev.ALTITUDE, 0, value=z0 - 0.5, direction=-1) for n in ("a", "b")]
+    with solver:
+        step = solver.run(args, ev.event_table(rows), [-1, -1], 0.0, y0, np.zeros(0), 5.0)
+    assert step.events == (0, 1) and step.event == 0
+    assert step.y[-1, 2] == pytest.approx(z0 - 0.5, abs=1e-6)  # located where it holds
+
+
+def test_directions_must_match_the_events() -> None:
+    solver, args, y0 = _solver()
+    rows = [ev.Event("a", ev.ALTITUDE, 0, value=0.0)] * 3
+    with solver, pytest.raises(ValueError, match="3 events but 1 directions"):
+        solver.run(args, ev.event_table(rows), [0], 0.0, y0, np.zeros(0), 1.0)
+
+
+def test_a_closed_solver_refuses_to_run() -> None:
+    solver, args, y0 = _solver()
+    solver.close()
+    solver.close()  # twice is harmless
+    with pytest.raises(sd.SundialsError, match="closed"):
+        solver.run(args, ev.event_table([]), [], 0.0, y0, np.zeros(0), 1.0)
+
+
+def test_the_step_budget_holds_inside_a_segment() -> None:
+    sc = load_scenario("descent-fast")
+    sc = sc.model_copy(update={"solver": sc.solver.model_copy(update={"max_steps": 1000})})
+    run = integrate(build_model(sc))
+    assert not run.complete
+    assert run.message.startswith("step budget solver.max_steps = 1000 used up at t = ")
+    # the first segment (to the inflation knot at 5 s) needs about 6,000 steps; the
+    # budget stops it inside, not at its end
+    assert run.counters.steps <= 1000
+    assert run.t[-1] < 5.0
+
+
+def test_ctrl_c_inside_a_long_output_interval_stops_there() -> None:
+    sc = load_scenario("descent-fast")
+    solver = sc.solver.model_copy(update={"output_rate": 0.01, "t_end": 200.0})
+    model = build_model(sc.model_copy(update={"solver": solver}))
+    integrate(model)  # compiled or loaded beforehand
+
+    def progress(t: float) -> None:  # after the first 2,000 steps: before any sample
+        if t > 0.0:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    run = integrate(model, progress=progress)
+    assert not run.complete and run.message.startswith("interrupted by the user at t = ")
+    t_stop = float(run.message.split("t = ")[1].split(" s")[0])
+    assert 0.0 < t_stop < 100.0  # inside the first 100-s output interval
+    np.testing.assert_array_equal(run.t, [0.0])  # only the sample at t = 0 was due
+    assert run.counters.steps < 2000 + 2 * Solver.CHUNK
