@@ -98,7 +98,7 @@ def test_callbacks_equal_the_kernels_bit_for_bit(preset: str) -> None:
 
             g = np.zeros(len(vals))
             ya, r = np.zeros(n), np.zeros((3, 3))
-            ev.segment_events(ints, vals, args[1], args[2], args[3], args[9], args[15], ya, r, y, g)
+            ev.segment_events(args, ints, vals, ya, r, y, g)
             out = np.full(len(vals), np.nan)
             out_p = out.ctypes.data_as(ctypes.c_void_p)
             assert c.root.ctypes(0.0, s.y, out_p, packed.address) == 0

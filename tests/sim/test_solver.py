@@ -30,7 +30,7 @@ def test_two_roots_at_once_are_both_reported() -> None:
     rows = [ev.Event(n, ev.ALTITUDE, 0, value=z0 - 0.5, direction=-1) for n in ("a", "b")]
     with solver:
         step = solver.run(args, ev.event_table(rows), [-1, -1], 0.0, y0, np.zeros(0), 5.0)
-    assert step.events == (0, 1) and step.event == 0
+    assert step.events == (0, 1)
     assert step.y[-1, 2] == pytest.approx(z0 - 0.5, abs=1e-6)  # located where it holds
 
 

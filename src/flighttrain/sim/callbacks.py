@@ -165,7 +165,7 @@ def _root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
     ya = carray(_pointer(m[M_EV_YA]), (m[M_N],), np.float64)
     r = carray(_pointer(m[M_EV_R]), (3, 3), np.float64)
     out = carray(g_out, (n_ev,), np.float64)
-    segment_events(ints, vals, a[1], a[2], a[3], a[9], a[15], ya, r, _vector(y_v, m), out)
+    segment_events(a, ints, vals, ya, r, _vector(y_v, m), out)
     return 0
 
 

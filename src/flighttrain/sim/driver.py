@@ -151,7 +151,7 @@ def _event_values(
         a = model.args(tables.link_f, tables.ctl_f, (0.0, 0.0), tables.bal_f, tables.node_f)
         ints, vals = ev.event_table(watched)
         ya, r = np.zeros(len(y)), np.zeros((3, 3))
-        ev.segment_events(ints, vals, a[1], a[2], a[3], a[9], a[15], ya, r, y, out)
+        ev.segment_events(a, ints, vals, ya, r, y, out)
     return out
 
 
@@ -477,10 +477,10 @@ class _Integration:
         step = self.solver.run(args, ev.event_table(watched), directions, t, y, grid, t_stop)
         bad = _first_bad(model, step.y)
         if bad is not None:  # it failed there: keep the samples before it, stop there
-            step = Advance(step.t[: bad + 1], step.y[: bad + 1], True, None, step.message)
+            step = Advance(step.t[: bad + 1], step.y[: bad + 1], True, step.message)
         self.store_rows(step.t[:-1], step.y[:-1])
         self.t, self.y = float(step.t[-1]), step.y[-1].copy()
-        if step.event is None and bad is None:
+        if not step.events and bad is None:
             self.store_due()
         why = _failure(model, self.t, self.y, step, self.run.counters)
         if why is not None:

@@ -6,6 +6,7 @@ compiled and fills g_k(t, y) for all rows. The driver decides what each event do
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -91,21 +92,19 @@ def event_values(
 
 @jit
 def segment_events(
+    args: tuple[NDArray[Any], ...],
     ints: NDArray[np.int64],
     vals: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    gon_f: NDArray[np.float64],
-    par_f: NDArray[np.float64],
     ya: NDArray[np.float64],
     r: NDArray[np.float64],
     y: NDArray[np.float64],
     out: NDArray[np.float64],
 ) -> None:
-    """`event_values` of a segment: the links see a rigid gondola or parachute through
-    its attachment point (model.forces.attachment_copy, into ya); the body kinds read
-    the bodies themselves (their mass centres)."""
+    """`event_values` of a segment with model arguments `args` (`Model.args`): the links
+    see a rigid gondola or parachute through its attachment point
+    (model.forces.attachment_copy, into ya); the body kinds read the bodies themselves
+    (their mass centres)."""
+    node_off, link_i, link_f, gon_f, par_f = args[1], args[2], args[3], args[9], args[15]
     if gon_f.shape[0] > 0 or par_f.shape[0] > 0:
         attachment_copy(y, ya, node_off, gon_f, par_f, r)
         event_values(y, ya, out, ints, vals, node_off, link_i, link_f)

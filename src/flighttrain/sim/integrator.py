@@ -43,10 +43,9 @@ class Advance:
     t: NDArray[np.float64]  #: (n,) times after t0 [s]; the last is where it stopped
     y: NDArray[np.float64]  #: (n, n_states)
     ok: bool
-    event: int | None  #: index of the event that stopped it
     message: str
     interrupted: bool = False  #: stopped by Ctrl-C (the last two rows are one sample)
-    #: every event that fired at that time (two roots can meet); `event` is the first
+    #: indices of the events that stopped it, all at that time (two roots can meet)
     events: tuple[int, ...] = ()
 
 
@@ -249,8 +248,7 @@ class Solver:
                 k += 1
                 interrupted = True
                 break
-        event = hits[0] if hits else None
-        return Advance(t_out[:k], y_out[:k], ok, event, message, interrupted, hits)
+        return Advance(t_out[:k], y_out[:k], ok, message, interrupted, hits)
 
 
 class _Handles:

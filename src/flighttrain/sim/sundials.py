@@ -29,7 +29,6 @@ _long = ctypes.c_long
 
 CV_BDF = 2
 CV_NORMAL = 1
-CV_SUCCESS = 0
 CV_TSTOP_RETURN = 1
 CV_ROOT_RETURN = 2
 CV_TOO_MUCH_WORK = -1
