@@ -1,5 +1,5 @@
-"""Initial state: the train laid out straight at zero tension, moving as one body; or at
-rest at its neutral-buoyancy float altitude in static equilibrium (tethers straight and
+"""Initial state: the train laid out straight and moving as one body, its links
+unstretched or (stretch = "taut") at the tensions of that motion; or at rest at its neutral-buoyancy float altitude in static equilibrium (tethers straight and
 stretched by the weight below them). A rigid gondola starts at its hanging attitude
 (composite mass centre straight below H1) with the camera on its command."""
 
@@ -16,11 +16,13 @@ from flighttrain.model.forces import assemble
 from flighttrain.model.layout import (
     L_ACTIVE,
     L_EA,
+    L_FMAX,
     L_KE,
     L_KIND,
     L_L0,
     LI_UPPER,
     LINK_TETHER,
+    N_FIXED,
 )
 from flighttrain.model.lookup import atmosphere, table_range
 from flighttrain.model.wind_field import wind
@@ -104,12 +106,18 @@ def _parachute_vertical_force(model: Model, y: NDArray[np.float64]) -> float:
 
 def _static_stretch(model: Model, j: int, tension: NDArray[np.float64] | None) -> float:
     """Elongation [m] of link j under a static tension [N]: T l0 / EA for a tether, the
-    elastic line T / k_e for a ripstitch below its tearing force."""
+    elastic line T / k_e for a ripstitch below its tearing force f_max (above it: an
+    error, the stitches would tear from the start)."""
     if tension is None:
         return 0.0
     f = model.link_f[j]
     if f[L_KIND] == LINK_TETHER:
         return float(tension[j] * f[L_L0] / f[L_EA])
+    if tension[j] >= f[L_FMAX]:
+        raise ScenarioError(
+            f"initial: the ripstitch '{model.link_names[j]}' would start at {tension[j]:.4g} N, "
+            f"at or above its f_max = {f[L_FMAX]:.4g} N (it would tear from the start)"
+        )
     return float(tension[j] / f[L_KE])
 
 
@@ -189,6 +197,26 @@ def _rigid_block(model: Model, y: NDArray[np.float64]) -> None:
     y[o + gd.RS_PHI] = phi
 
 
+def external_forces(
+    model: Model,
+    y: NDArray[np.float64],
+    t: float = 0.0,
+    bal_f: NDArray[np.float64] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(force (n_nodes, 3) [N], inertial mass (n_nodes,) [kg]) at state y and time t with
+    every link removed: weights, buoyancy, drag and added mass of the point nodes
+    (`forces.assemble`), with the balloon table `bal_f` (default: the model's)."""
+    n = model.n_nodes
+    force = np.zeros((n, 3))
+    mass = np.zeros(n)
+    phase_rate = np.zeros(len(model.bal_i))
+    nf, no, li, lf, bi, bf, infl, atm, wnd, _, _, ww = model.args(bal_f=bal_f)[:12]
+    lf = lf.copy()
+    lf[:, L_ACTIVE] = 0.0  # no links: external forces only
+    assemble(t, y, nf, no, li, lf, bi, bf, infl, atm, wnd, ww, force, mass, phase_rate)
+    return force, mass
+
+
 def static_forces(
     model: Model,
     y: NDArray[np.float64],
@@ -198,15 +226,7 @@ def static_forces(
     """Vertical external force [N] on each node at rest at time t (buoyancy, weights; a
     rigid gondola's or parachute's weight on its node), with the balloon table `bal_f`
     (default: the model's; a run's has its inflation clock)."""
-    n = model.n_nodes
-    force = np.zeros((n, 3))
-    mass = np.zeros(n)
-    phase_rate = np.zeros(len(model.bal_i))
-    nf, no, li, lf, bi, bf, infl, atm, wnd, _, _, ww = model.args(bal_f=bal_f)[:12]
-    lf = lf.copy()
-    lf[:, L_ACTIVE] = 0.0  # no links: external forces only
-    assemble(t, y, nf, no, li, lf, bi, bf, infl, atm, wnd, ww, force, mass, phase_rate)
-    fz = force[:, 2].copy()
+    fz = external_forces(model, y, t, bal_f)[0][:, 2].copy()
     if model.rigid:
         gf = model.gon_f
         m = gf[gd.GF_MASS] + 3.0 * gf[gd.GF_WHEEL_MASS] + gf[gd.GF_CAM_MASS]
@@ -216,6 +236,53 @@ def static_forces(
         g = atmosphere(model.atm, y[model.layout.node_offset[-1] + 2])[6]
         fz[-1] = -model.par_f[chute.PF_MASS] * g
     return fz
+
+
+_TAUT_PASSES = 20
+
+
+def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Tension [N] of each link (bottom to top) when the straight train, at its initial
+    velocity, moves as one rigid body under its external forces (d'Alembert on the nodes
+    below each link; MODEL.md sec. 2): T_j = M_j a - F_j, with F_j and M_j the sum of the
+    external force along the train's line u and of the inertial mass over nodes 0..j,
+    and a = F / M over the whole train. An anchor holds the train still (a = 0): at the
+    top, T_j = -F_j; at the bottom, T_j = the force along u on the nodes above link j.
+    A link cannot push: T < 0 gives 0 (it starts unstretched)."""
+    init = model.scenario.initial
+    if model.rigid or model.rigid_top:
+        raise ScenarioError(
+            'initial.stretch = "taut" is for trains of point bodies; a rigid gondola or '
+            'parachute train starts stretched with initial.altitude = "float"'
+        )
+    fixed = [i for i in range(model.n_nodes) if model.node_f[i, N_FIXED] != 0.0]
+    if fixed not in ([], [0], [model.n_nodes - 1]):
+        names = [model.node_names[i] for i in fixed]
+        raise ScenarioError(
+            f'initial.stretch = "taut": the anchors {names} must be one, at an end of the '
+            "train (between two anchors the tension is not set by the forces alone)"
+        )
+    tilt = math.radians(init.tilt_deg)
+    up = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
+    n_links = len(model.link_i)
+    tension = np.zeros(n_links)
+    # the forces depend on altitude (density, gravity), which the stretch moves: iterate
+    # to a fixed point (each pass scales the change by about stretch / scale height)
+    for _ in range(_TAUT_PASSES):
+        force, mass = external_forces(model, _straight(model, velocity, tension=tension))
+        f = force @ up
+        below_f = np.cumsum(f)[:n_links]
+        if not fixed:
+            previous, tension = tension, np.cumsum(mass)[:n_links] * (f.sum() / mass.sum())
+            tension -= below_f
+        elif fixed == [0]:
+            previous, tension = tension, f.sum() - below_f
+        else:
+            previous, tension = tension, -below_f
+        tension = np.maximum(tension, 0.0)
+        if np.abs(tension - previous).max() <= 1e-14 * np.abs(tension).max():
+            break
+    return tension
 
 
 def float_state(model: Model) -> tuple[NDArray[np.float64], float]:
@@ -282,7 +349,8 @@ def terminal_descent_speed(model: Model) -> float:
 
 
 def initial_state(model: Model) -> NDArray[np.float64]:
-    """y0: the train straight (tilted by initial.tilt_deg), every node at the same velocity."""
+    """y0: the train straight (tilted by initial.tilt_deg), every node at the same velocity,
+    links unstretched or (initial.stretch = "taut") at `taut_tensions`."""
     init = model.scenario.initial
     if init.altitude == "float":
         return float_state(model)[0]
@@ -295,4 +363,6 @@ def initial_state(model: Model) -> NDArray[np.float64]:
         velocity = np.array([0.0, 0.0, -terminal_descent_speed(model)])
     else:
         velocity = np.asarray(init.velocity, dtype=float)
+    if init.stretch == "taut":
+        return _straight(model, velocity, tension=taut_tensions(model, velocity))
     return _straight(model, velocity)

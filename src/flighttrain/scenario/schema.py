@@ -293,7 +293,8 @@ TrainItem = Annotated[
 
 
 class Initial(_Strict):
-    """Initial state: the train straight, links at their unstretched length (zero tension);
+    """Initial state: the train straight, links at their unstretched length (zero tension)
+    or, with stretch = "taut", stretched by the tension that moves the train as one body;
     or, with altitude = "float", at rest in static equilibrium at neutral buoyancy."""
 
     #: altitude of the bottom body [m], or "float": solve for neutral buoyancy
@@ -301,6 +302,9 @@ class Initial(_Strict):
     #: "terminal": every body descends at the train's terminal velocity; or [vx, vy, vz]
     velocity: Literal["terminal"] | Vector3 = "terminal"
     tilt_deg: float = 0.0  #: tilt of the train from the vertical in the x-z plane [deg]
+    #: "none": links unstretched (zero tension); "taut": each link stretched by the
+    #: tension that moves the straight train as one body under its external forces
+    stretch: Literal["none", "taut"] = "none"
     #: rigid gondola attitude: "equilibrium" (hanging still) or a unit quaternion
     attitude: Literal["equilibrium"] | tuple[float, float, float, float] = "equilibrium"
     #: gimbal angles (theta, phi) [deg], or "command": pointing along the camera command
