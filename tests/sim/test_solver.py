@@ -57,7 +57,7 @@ def test_the_step_budget_holds_inside_a_segment() -> None:
     assert run.message.startswith("step budget solver.max_steps = 1000 used up at t = ")
     # the first segment (to the inflation knot at 5 s) needs about 6,000 steps; the
     # budget stops it inside, not at its end
-    assert run.counters.steps <= 1000
+    assert run.counters.steps == 1000  # exactly: the output loop gives CVODE what is left
     assert run.t[-1] < 5.0
 
 
@@ -77,3 +77,24 @@ def test_ctrl_c_inside_a_long_output_interval_stops_there() -> None:
     assert 0.0 < t_stop < 100.0  # inside the first 100-s output interval
     np.testing.assert_array_equal(run.t, [0.0])  # only the sample at t = 0 was due
     assert run.counters.steps < 2000 + 2 * Solver.CHUNK
+
+
+def test_ctrl_c_between_samples_stops_within_a_chunk() -> None:
+    """At descent-fast's 50 Hz the compiled output loop passes many samples per call; a
+    Ctrl-C is still seen after at most Solver.CHUNK further steps, with every sample up
+    to there kept and consistent with an uninterrupted run."""
+    model = build_model(load_scenario("descent-fast"))
+    whole = integrate(model)
+
+    def progress(t: float) -> None:  # first called after 2,000 steps, inside segment 1
+        if t > 0.0:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    run = integrate(model, progress=progress)
+    assert not run.complete and run.message.startswith("interrupted by the user at t = ")
+    assert 2000 <= run.counters.steps < 2000 + 2 * Solver.CHUNK
+    n = len(run.t)
+    assert 1 < n < len(whole.t)
+    # the same step sequence up to the stop: the kept samples are the whole run's
+    np.testing.assert_array_equal(run.t, whole.t[:n])
+    np.testing.assert_array_equal(run.y, whole.y[:n])

@@ -1,6 +1,7 @@
 """Initial state: the train laid out straight and moving as one body, its links
-unstretched or (stretch = "taut") at the tensions of that motion; or at rest at its neutral-buoyancy float altitude in static equilibrium (tethers straight and
-stretched by the weight below them). A rigid gondola starts at its hanging attitude
+unstretched or (stretch = "taut") at the tensions of that motion; or at rest at its
+neutral-buoyancy float altitude in static equilibrium (tethers straight and stretched by
+the weight below them). A rigid gondola starts at its hanging attitude
 (composite mass centre straight below H1) with the camera on its command."""
 
 import math

@@ -16,12 +16,14 @@ from typing import Any
 
 import numba
 import numpy as np
+from llvmlite import ir
 from numba import carray, types
 from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from flighttrain.model.forces import rhs
 from flighttrain.model.jacobian import jacobian_add
+from flighttrain.physics._jit import jit
 from flighttrain.sim.events import segment_events
 
 M_N = 0  #: number of states
@@ -167,6 +169,113 @@ def _root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
     out = carray(g_out, (n_ev,), np.float64)
     segment_events(a, ints, vals, ya, r, _vector(y_v, m), out)
     return 0
+
+
+# --- the output loop: CVode called from compiled code, once per output time ----------
+
+#: CVODE's return flags (sim/sundials.py holds their messages)
+_CV_NORMAL, _CV_TSTOP_RETURN, _CV_ROOT_RETURN, _CV_TOO_MUCH_WORK = 1, 1, 2, -1
+
+F_CVODE = 0  #: `advance_outputs` entry points: address of CVode
+F_GET_STEPS = 1  #: CVodeGetNumSteps
+F_SET_MAX_STEPS = 2  #: CVodeSetMaxNumSteps
+F_SIZE = 3
+
+_I8P = ir.IntType(8).as_pointer()
+_F8P = ir.DoubleType().as_pointer()
+_I32 = ir.IntType(32)
+
+
+def _cvode_typing(
+    typingctx: Any, fn: Any, mem: Any, tout: Any, y: Any, tret: Any, itask: Any
+) -> Any:
+    """int CVode(void *mem, sunrealtype tout, N_Vector yout, sunrealtype *tret, int itask),
+    called at the address `fn`; pointers as int64 addresses."""
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        f, m, t, v, r, task = args
+        fnty = ir.FunctionType(_I32, [_I8P, ir.DoubleType(), _I8P, _F8P, _I32])
+        call = builder.inttoptr(f, fnty.as_pointer())
+        return builder.call(
+            call,
+            [builder.inttoptr(m, _I8P), t, builder.inttoptr(v, _I8P), builder.inttoptr(r, _F8P),
+             builder.trunc(task, _I32)],
+        )  # fmt: skip
+
+    i8 = types.int64
+    return types.int32(i8, i8, types.float64, i8, i8, i8), codegen
+
+
+def _long_call_typing(typingctx: Any, fn: Any, mem: Any, value: Any) -> Any:
+    """int f(void *mem, long value) at the address `fn`: CVodeSetMaxNumSteps; with a long *
+    as `value`, CVodeGetNumSteps (the same calling convention for a 64-bit address)."""
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        f, m, v = args
+        fnty = ir.FunctionType(_I32, [_I8P, ir.IntType(64)])
+        return builder.call(builder.inttoptr(f, fnty.as_pointer()), [builder.inttoptr(m, _I8P), v])
+
+    return types.int32(types.int64, types.int64, types.int64), codegen
+
+
+_cvode: Any = intrinsic(_cvode_typing)
+_long_call: Any = intrinsic(_long_call_typing)
+
+
+@jit
+def _steps_taken(fns: NDArray[np.int64], mem: int, count: NDArray[np.int64]) -> int:
+    _long_call(fns[F_GET_STEPS], mem, count.ctypes.data)
+    return count[0]
+
+
+@jit
+def advance_outputs(
+    fns: NDArray[np.int64],
+    mem: int,
+    y_handle: int,
+    y: NDArray[np.float64],
+    tret: NDArray[np.float64],
+    count: NDArray[np.int64],
+    outputs: NDArray[np.float64],
+    i: int,
+    t_out: NDArray[np.float64],
+    y_out: NDArray[np.float64],
+    k: int,
+    limit: int,
+    t_stop: float,
+) -> tuple[int, int, int, int]:
+    """Integrate through outputs[i:], storing each reached output in t_out[k], y_out[k]
+    (y is the NumPy view of the N_Vector y_handle), with at most `limit` (>= 1) steps in
+    all: CVode's own step limit is set to what is left before each call.
+
+    Returns (i, k, flag, steps taken) after the first CVode flag that ends the loop: a
+    failure (< 0), a root, the stop time, the last output, or the step limit
+    (CV_TOO_MUCH_WORK, inside an output interval or between two). tret[0] and y then
+    hold where CVODE is; count is scratch for the step count.
+    """
+    start = _steps_taken(fns, mem, count)
+    allowed = -1
+    flag = 0
+    while i < len(outputs):
+        left = limit - (_steps_taken(fns, mem, count) - start)
+        if left <= 0:
+            flag = _CV_TOO_MUCH_WORK
+            break
+        if left != allowed:
+            _long_call(fns[F_SET_MAX_STEPS], mem, left)
+            allowed = left
+        flag = _cvode(fns[F_CVODE], mem, outputs[i], y_handle, tret.ctypes.data, _CV_NORMAL)
+        if flag == _CV_TOO_MUCH_WORK:
+            break
+        t_out[k] = tret[0]
+        y_out[k, :] = y
+        k += 1
+        i += 1
+        if flag < 0 or flag == _CV_ROOT_RETURN or flag == _CV_TSTOP_RETURN:
+            break
+        if outputs[i - 1] >= t_stop:
+            break
+    return i, k, flag, _steps_taken(fns, mem, count) - start
 
 
 @dataclass(frozen=True)

@@ -525,7 +525,7 @@ def integrate(
     it = _Integration(model, progress)
 
     def on_sigint(signum: int, frame: object) -> None:
-        it.interrupted[0] = True  # the segment stops at its next output time, samples kept
+        it.interrupted[0] = True  # the segment stops within Solver.CHUNK steps, samples kept
 
     try:
         previous = signal.signal(signal.SIGINT, on_sigint)

@@ -44,7 +44,7 @@ class Advance:
     y: NDArray[np.float64]  #: (n, n_states)
     ok: bool
     message: str
-    interrupted: bool = False  #: stopped by Ctrl-C (the last two rows are one sample)
+    interrupted: bool = False  #: stopped by Ctrl-C (the last row is where it stopped)
     #: indices of the events that stopped it, all at that time (two roots can meet)
     events: tuple[int, ...] = ()
 
@@ -66,15 +66,17 @@ class Solver:
     segment re-initialises them.
 
     Every event of a segment is terminal, located in the direction `directions[k]`
-    (-1 falling, +1 rising, 0 either). CVODE is called for at most CHUNK steps at a
-    time: between two calls the solver checks for a Ctrl-C (Python runs its handler,
-    which sets `interrupted[0]`, only between C calls), for the run's step budget
+    (-1 falling, +1 rising, 0 either). A compiled loop calls CVode for each output time
+    (`callbacks.advance_outputs`), for at most CHUNK steps in all; between two such
+    calls the solver checks for a Ctrl-C (Python runs its handler, which sets
+    `interrupted[0]`, only between C calls), for the run's step budget
     (`Tolerances.max_steps`) and calls `progress(t)` after every further PROGRESS_EVERY
-    steps. An interrupt ends the segment there, so what was computed is kept.
+    steps. An interrupt ends the segment there, so what was computed is kept; one seen
+    at the end of a segment is the driver's to act on.
     """
 
     PROGRESS_EVERY = 2000
-    #: steps per CVode call (0.5-5 ms of work): how soon a Ctrl-C or the budget is seen
+    #: steps per output-loop call (0.5-5 ms of work): how soon a Ctrl-C or the budget is seen
     CHUNK = 500
 
     def __init__(
@@ -95,7 +97,13 @@ class Solver:
         self._stop = interrupted if interrupted is not None else [False]
         self._progress = progress
         self._started = False
-        self._allowed = 0  #: CVODE's current per-call step limit
+        #: the output loop's C entry points, and its scratch for t and the step count
+        self._fns = np.zeros(cb.F_SIZE, dtype=np.int64)
+        for k, name in ((cb.F_CVODE, "CVode"), (cb.F_GET_STEPS, "CVodeGetNumSteps"),
+                        (cb.F_SET_MAX_STEPS, "CVodeSetMaxNumSteps")):  # fmt: skip
+            self._fns[k] = ctypes.cast(getattr(lib, name), ctypes.c_void_p).value or 0
+        self._tret = np.zeros(1)
+        self._count_buf = np.zeros(1, dtype=np.int64)
         self._tol = tol
         h = self._handles = _Handles()
         self._free = weakref.finalize(self, _free, lib, h)  # whatever gets made is freed
@@ -125,8 +133,6 @@ class Solver:
         _check(lib.CVodeSetLinearSolver(mem, h.ls, h.a), "CVodeSetLinearSolver", linear=True)
         _check(lib.CVodeSetJacFn(mem, self.callbacks.jacobian.address), "CVodeSetJacFn", True)
         _check(lib.CVodeSetMaxOrd(mem, tol.max_order), "CVodeSetMaxOrd")
-        _check(lib.CVodeSetMaxNumSteps(mem, self.CHUNK), "CVodeSetMaxNumSteps")
-        self._allowed = self.CHUNK
         _check(lib.CVodeSetMaxStep(mem, tol.max_step), "CVodeSetMaxStep")
         lib.CVodeSetNoInactiveRootWarn(mem)
         self._started = True
@@ -175,15 +181,9 @@ class Solver:
         self._counters.segments += 1
         inside = times[(times > t0) & (times < t_stop)]
         try:
-            return self._advance([*inside.tolist(), t_stop], t0, t_stop, len(dirs))
+            return self._advance(np.append(inside, t_stop), t0, len(dirs))
         finally:
             self._count()
-
-    def _allow(self, steps: int) -> None:
-        """Let the next CVode call take at most `steps` (>= 1) internal steps."""
-        if steps != self._allowed:
-            _check(self.lib.CVodeSetMaxNumSteps(self._handles.mem, steps), "max steps")
-            self._allowed = steps
 
     def _steps(self) -> int:
         n = ctypes.c_long()
@@ -199,54 +199,52 @@ class Solver:
         lib.CVodeGetNumJacEvals(mem, ctypes.byref(n))
         c.jacobian_evaluations += n.value
 
-    def _advance(self, outputs: list[float], t0: float, t_stop: float, n_ev: int) -> Advance:
-        lib, mem, y = self.lib, self._handles.mem, self._handles.y
+    def _advance(self, outputs: NDArray[np.float64], t0: float, n_ev: int) -> Advance:
+        """The output loop (`callbacks.advance_outputs`, compiled) in calls of at most
+        CHUNK steps; between two, the step budget, the progress report and Ctrl-C."""
+        mem, y = self._handles.mem.value, self._handles.y
+        assert mem is not None and y is not None  # made in __init__, freed only by close
         t_out = np.empty(len(outputs) + 1)
         y_out = np.empty((len(outputs) + 1, len(self.y_np)))
-        k = 0
-        t_ret = ctypes.c_double(t0)
+        tret = self._tret
+        tret[0] = t0
         hits: tuple[int, ...] = ()
         ok, message, interrupted = True, "", False
-        every, base, budget = self.PROGRESS_EVERY, self._counters.steps, self._tol.max_steps
-        reported = base // every
-        i, steps = 0, base
+        every, budget = self.PROGRESS_EVERY, self._tol.max_steps
+        steps = self._counters.steps
+        reported = steps // every
+        i = k = 0
+        t_stop = float(outputs[-1])
         while i < len(outputs):
             if steps >= budget:  # the run's budget is used up: stop where it got to
-                t_out[k], y_out[k] = t_ret.value, self.y_np
+                t_out[k], y_out[k] = tret[0], self.y_np
                 k += 1
                 ok, message = False, sd.MESSAGES[sd.CV_TOO_MUCH_WORK]
                 break
-            self._allow(min(self.CHUNK, budget - steps))
-            tout = outputs[i]
-            flag = lib.CVode(mem, tout, y, ctypes.byref(t_ret), sd.CV_NORMAL)
-            steps = base + self._steps()
+            i, k, flag, taken = cb.advance_outputs(
+                self._fns, mem, y, self.y_np, tret, self._count_buf, outputs, i, t_out, y_out,
+                k, min(self.CHUNK, budget - steps), t_stop,
+            )  # fmt: skip
+            steps += taken
             if self._progress is not None and steps // every > reported:
                 reported = steps // every
-                self._progress(t_ret.value)
-            if flag == sd.CV_TOO_MUCH_WORK:  # a chunk of steps done, tout not reached yet
+                self._progress(float(tret[0]))
+            if flag == sd.CV_TOO_MUCH_WORK:  # a chunk of steps done, outputs left
                 if self._stop[0]:
-                    t_out[k], y_out[k] = t_ret.value, self.y_np
+                    t_out[k], y_out[k] = tret[0], self.y_np
                     k += 1
                     interrupted = True
                     break
                 continue
-            t_out[k], y_out[k] = t_ret.value, self.y_np
-            k += 1
-            i += 1
             if flag < 0:
                 ok, message = False, sd.MESSAGES.get(flag, f"CVODE flag {flag}")
                 break
             if flag == sd.CV_ROOT_RETURN:
                 found = np.zeros(n_ev, dtype=np.intc)
-                lib.CVodeGetRootInfo(mem, found.ctypes.data_as(_INT_P))
+                self.lib.CVodeGetRootInfo(mem, found.ctypes.data_as(_INT_P))
                 hits = tuple(int(e) for e in np.flatnonzero(found))
                 break
-            if flag == sd.CV_TSTOP_RETURN or tout >= t_stop:
-                break
-            if self._stop[0]:  # that sample is kept; the run stops where it was taken
-                t_out[k], y_out[k] = t_out[k - 1], y_out[k - 1]
-                k += 1
-                interrupted = True
+            if flag == sd.CV_TSTOP_RETURN or i == len(outputs):
                 break
         return Advance(t_out[:k], y_out[:k], ok, message, interrupted, hits)
 
