@@ -3,7 +3,13 @@
 The case (an elastic pendulum in vacuum): the flight train's own lower tether, a 20-m
 Kevlar cord of 1.5 g/m and EA = 66 kN (MODEL.md sec. 10; the `descent-fast` preset),
 hangs from a fixed anchor with the preset's 5-kg gondola as a point mass at its end,
-and is released from rest, straight and unstretched, 10 degrees from the vertical.
+and is released from rest, straight, 10 degrees from the vertical. Two releases:
+- "taut" (the pendulum test proper): each segment starts stretched by the rigid
+  pendulum's tension at release, g cos(10 deg) times the mass below it (flighttrain's
+  `initial.stretch = "taut"`; here computed independently in `Pendulum.nodes`);
+- "slack" (a drop test): every segment starts unstretched, so the bob first falls
+  onto the line and then bounces on it, 15 mm about its static stretch, undamped to
+  the end (the line's damping gives zeta = 8e-5 to that mode).
 Strain-rate damping C = 0.398 N s per segment (the preset's 2 % of critical for 1-m
 segments, here held fixed as a material constant C = EA tau whatever the segment count).
 Uniform gravity 9.80665 m/s^2. No fluid: no drag, no added mass, no buoyancy.
@@ -53,7 +59,8 @@ from flighttrain.sim.driver import integrate
 G = 9.80665
 MOORDYN_CFL = 0.2
 #: flighttrain tolerances tried for the matched-accuracy comparison (rtol = atol)
-TOLERANCES = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7, 1e-8)
+TOLERANCES = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7, 1e-8)
+RELEASES = ("taut", "slack")
 REFERENCE_TOL = 1e-10
 #: an engineering accuracy for the second comparison: the bob to 1 mm (5e-5 of the line)
 ACCURACY_M = 1e-3
@@ -72,12 +79,28 @@ class Pendulum:
     angle_deg: float = 10.0  #: release angle from the vertical
     t_end: float = 10.0  #: [s]
     rate: float = 100.0  #: output samples per second [Hz]
+    release: str = "taut"  #: "taut" or "slack" (module docstring)
+
+    def nodes(self) -> NDArray[np.float64]:
+        """Positions relative to the anchor at release [m], (segments + 1, 3), from the
+        anchor (row 0) down to the bob. Released taut from rest, segment i from the
+        bottom holds the bob and the line nodes below it against g cos(angle): the bob
+        plus half a segment (MODEL.md sec. 2 lumping) and i whole segments."""
+        a = math.radians(self.angle_deg)
+        down = np.array([-math.sin(a), 0.0, -math.cos(a)])
+        l0 = self.length / self.segments
+        m_seg = self.linear_density * l0
+        below = self.mass + (np.arange(self.segments) + 0.5) * m_seg  # bottom to top
+        strain = below * G * math.cos(a) / self.axial_stiffness
+        if self.release == "slack":
+            strain[:] = 0.0
+        lengths = l0 * (1.0 + strain[::-1])  # anchor downwards
+        return np.concatenate([[0.0], np.cumsum(lengths)])[:, None] * down
 
     @property
     def start(self) -> NDArray[np.float64]:
         """Bob position relative to the anchor at release [m]."""
-        a = math.radians(self.angle_deg)
-        return np.array([-self.length * math.sin(a), 0.0, -self.length * math.cos(a)])
+        return self.nodes()[-1]
 
 
 @dataclass
@@ -113,7 +136,12 @@ def scenario(p: Pendulum, tol: float) -> Scenario:
                 },
                 {"type": "anchor", "name": "anchor"},
             ],
-            "initial": {"altitude": 0.0, "velocity": [0.0, 0.0, 0.0], "tilt_deg": p.angle_deg},
+            "initial": {
+                "altitude": 0.0,
+                "velocity": [0.0, 0.0, 0.0],
+                "tilt_deg": p.angle_deg,
+                "stretch": "taut" if p.release == "taut" else "none",
+            },
             "solver": {
                 "t_end": p.t_end,
                 "output_rate": p.rate,
@@ -194,7 +222,8 @@ def _quiet() -> Iterator[None]:
 
 
 def _straight_start(system: Any, tmp: str, p: Pendulum) -> None:
-    """Put the line's interior nodes on the straight line, at rest, as flighttrain starts.
+    """Put the line's interior nodes on the straight line at `Pendulum.nodes`, at rest, as
+    flighttrain starts.
 
     MoorDyn places them on a static catenary even with `Init_NoIC`. Its state file
     (SaveState / LoadState, the format of moordyn.moorpyic: b"MoorDyn", two version
@@ -214,8 +243,7 @@ def _straight_start(system: Any, tmp: str, p: Pendulum) -> None:
         rows, cols = struct.unpack_from("<QQ", data, off)
         off += 16
         if rows == p.segments - 1 and cols == 6:
-            frac = np.arange(1, p.segments)[:, None] / p.segments
-            nodes = np.hstack([anchor + frac * p.start, np.zeros((rows, 3))])
+            nodes = np.hstack([anchor + p.nodes()[1:-1], np.zeros((rows, 3))])
             data[off : off + 8 * rows * cols] = nodes.astype("<f8").tobytes()
         off += 8 * rows * cols
     with open(path, "wb") as f:
@@ -231,7 +259,7 @@ def run_moordyn(p: Pendulum, cfl: float = MOORDYN_CFL, scheme: str = "RK4") -> T
     n_out = round(p.t_end * p.rate)
     dt_out = 1.0 / p.rate
     bob = np.zeros((n_out + 1, 3))
-    ten = np.zeros(n_out + 1)
+    ten = np.full(n_out + 1, np.nan)  # MoorDyn computes tensions only as it steps
     with tempfile.TemporaryDirectory() as tmp, _quiet():
         path = os.path.join(tmp, "pendulum.txt")
         with open(path, "w") as f:
@@ -312,6 +340,7 @@ def compare(p: Pendulum, repeats: int = 1, tolerances: tuple[float, ...] = TOLER
     cheap = min(enough, key=lambda r: r["wall_s"]) if enough and md_err <= ACCURACY_M else None
     return {
         "segments": p.segments,
+        "release": p.release,
         "t_end": p.t_end,
         "moordyn": {"wall_s": md.wall_s, "error_m": md_err, **md.work},
         "flighttrain": rows,
@@ -332,9 +361,10 @@ def main(argv: list[str]) -> int:
     a = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     a.add_argument("--segments", type=int, nargs="*", default=[10, 20, 40, 80])
     a.add_argument("--t-end", type=float, default=10.0)
+    a.add_argument("--release", choices=RELEASES, default="taut")
     args = a.parse_args(argv)
     for n in args.segments:
-        r = compare(replace(Pendulum(), segments=n, t_end=args.t_end))
+        r = compare(replace(Pendulum(), segments=n, t_end=args.t_end, release=args.release))
         print(r)
     return 0
 

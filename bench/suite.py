@@ -137,7 +137,11 @@ def moordyn(segments: tuple[int, ...], window: float, repeats: int) -> dict[str,
         import moordyn as _  # noqa: F401
     except ImportError:
         return {"skipped": "moordyn not installed (pip install -e '.[bench]')"}
-    rows = [mp.compare(replace(mp.Pendulum(), segments=n, t_end=window), repeats) for n in segments]
+    rows = [
+        mp.compare(replace(mp.Pendulum(), segments=n, t_end=window, release=release), repeats)
+        for release in mp.RELEASES
+        for n in segments
+    ]
     return {"window_s": window, "cfl": mp.MOORDYN_CFL, "scheme": "RK4", "cases": rows}
 
 
@@ -181,11 +185,12 @@ def targets(result: dict[str, Any]) -> list[dict[str, Any]]:
     md = result.get("moordyn", {}).get("cases")
     if md:
         for r in md:
+            case = f"MoorDyn, {r.get('release', 'slack')} release, {r['segments']} seg"
             s = r["speedup_at_matched_accuracy"]
-            add(f"speed-up over MoorDyn, {r['segments']} seg, equal error", s, ">= 10",
+            add(f"speed-up over {case}, equal error", s, ">= 10",
                 None if s is None else s >= 10.0)  # fmt: skip
             s = r["speedup_at_accuracy"]
-            add(f"speed-up over MoorDyn, {r['segments']} seg, 1 mm", s, ">= 10",
+            add(f"speed-up over {case}, 1 mm", s, ">= 10",
                 None if s is None else s >= 10.0)  # fmt: skip
     for r in result.get("fresh_process", []):
         add(f"fresh process {r['preset']} [s]", r["total_s"], "< 3", r["total_s"] < 3.0)
@@ -207,7 +212,7 @@ def _print(result: dict[str, Any]) -> None:
     for t in result["targets"]:
         flag = {True: "met", False: "NOT met", None: "n/a"}[t["met"]]
         value = "-" if t["measured"] is None else f"{t['measured']:.3g}"
-        print(f"  {t['target']:<50}{value:>10}  (goal {t['goal']}) {flag}")
+        print(f"  {t['target']:<60}{value:>10}  (goal {t['goal']}) {flag}")
 
 
 def main(argv: list[str]) -> int:
