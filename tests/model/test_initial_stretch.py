@@ -156,3 +156,48 @@ def test_rigid_gondola_train_is_refused() -> None:
     data["initial"] = {"altitude": 1000.0, "velocity": [0.0, 0.0, 0.0], "stretch": "taut"}
     with pytest.raises(ScenarioError, match=r"initial.stretch = \"taut\" is for trains"):
         initial_state(build_model(parse_scenario(data)))
+
+
+def test_a_link_that_would_push_goes_slack_and_the_parts_move_apart() -> None:
+    # two parachutes with a bob between, descending fast: the lower chute's drag would
+    # push the bob up through its riser, so that riser goes slack, and the two parts
+    # then move on their own, each as one body (a review's counter-example)
+    train = [
+        parachute("low", mass=1.0, radius=2.0),
+        tether("t1", 5.0, 2, 0.01, 5e4),
+        point_mass("bob", 10.0),
+        tether("t2", 5.0, 2, 0.01, 5e4),
+        parachute("top", mass=1.0, radius=3.0),
+    ]
+    model = build_model(_taut(train, velocity=(0.0, 0.0, -15.0)))
+    tension = _tensions(model)
+    slack = np.abs(tension) < 1e-6
+    assert slack[0] and not slack[1:].any()  # the lower riser's bottom segment only
+    acc = _along_line_acceleration(model, 0.0)
+    l0, m_node = 2.5, 0.01 * 2.5
+    atol = 4 * np.spacing(1000.0) * 2 * 5e4 / (l0 * m_node)
+    # the part above the slack link (nodes 1..5) moves as one; node 0 falls on its own
+    np.testing.assert_allclose(acc[1:], acc[1], rtol=0, atol=atol)
+    assert abs(acc[0] - acc[1]) > 1.0
+
+
+def test_an_anchored_train_must_move_with_its_anchor() -> None:
+    line = tether("line", 10.0, 2, 0.01, 1e4)
+    train = [point_mass("bob", 5.0), line, anchor("winch", (0.0, 0.0, -2.0))]
+    with pytest.raises(ScenarioError, match=r"is not the velocity \[0.0, 0.0, -2.0\]"):
+        initial_state(build_model(_taut(train)))
+    model = build_model(_taut(train, velocity=(0.0, 0.0, -2.0)))  # moving with it: held
+    round_off = 4 * np.spacing(1000.0) * 2 * 1e4 / (5.0 * 0.05)  # ulp(z) 2 EA / (l0 m_node)
+    assert np.abs(_along_line_acceleration(model, 0.0)[:-1]).max() < round_off
+
+
+def test_float_refuses_a_ripstitch_that_would_start_torn() -> None:
+    # the static stretch of a float start uses the same ripstitch law (f_max check)
+    rip = {
+        "type": "ripstitch", "name": "rs", "length": 0.5, "f_min": 10.0, "f_max": 20.0,
+        "dx_stitch": 0.01, "dx_max": 0.3, "elastic_stiffness": 1e4,
+    }  # fmt: skip
+    data = scenario_dict([point_mass("bob", 5.0), rip, balloon("balloon", radius=3.0)])
+    data["initial"] = {"altitude": "float"}
+    with pytest.raises(ScenarioError, match=r"ripstitch 'rs.*' would start at 4.*N"):
+        initial_state(build_model(parse_scenario(data)))

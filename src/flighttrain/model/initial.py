@@ -242,6 +242,32 @@ def static_forces(
 _TAUT_PASSES = 20
 
 
+def _part_tensions(
+    f: NDArray[np.float64], mass: NDArray[np.float64], slack: NDArray[np.bool_], held: int | None
+) -> NDArray[np.float64]:
+    """Link tensions [N] with the slack links at zero: the train falls apart there into
+    parts, each moving as one rigid body, or still if it holds the anchor node `held`.
+    f, mass: external force along the line [N] and inertial mass [kg] of each node."""
+    n_links = len(slack)
+    tension = np.zeros(n_links)
+    start = 0
+    for j in range(n_links + 1):
+        if j < n_links and not slack[j]:
+            continue
+        fp, mp = f[start : j + 1], mass[start : j + 1]  # nodes start..j, links start..j-1
+        below_f = np.cumsum(fp)[:-1]
+        if held is not None and start <= held <= j:
+            # held still: at the top, each link holds what hangs below it; at the
+            # bottom, what pulls above it (the anchor's own force cancels)
+            t = -below_f if held == j else fp.sum() - below_f
+        else:
+            a = fp.sum() / mp.sum() if mp.sum() > 0.0 else 0.0
+            t = np.cumsum(mp)[:-1] * a - below_f
+        tension[start:j] = t
+        start = j + 1
+    return tension
+
+
 def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
     """Tension [N] of each link (bottom to top) when the straight train, at its initial
     velocity, moves as one rigid body under its external forces (d'Alembert on the nodes
@@ -249,12 +275,16 @@ def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.flo
     external force along the train's line u and of the inertial mass over nodes 0..j,
     and a = F / M over the whole train. An anchor holds the train still (a = 0): at the
     top, T_j = -F_j; at the bottom, T_j = the force along u on the nodes above link j.
-    A link cannot push: T < 0 gives 0 (it starts unstretched)."""
+
+    A link cannot push: while a tension comes out negative, the most negative link is
+    made slack (zero) and the parts on either side move on their own, each as one body
+    (or held, if it holds the anchor)."""
     init = model.scenario.initial
     if model.rigid or model.rigid_top:
         raise ScenarioError(
-            'initial.stretch = "taut" is for trains of point bodies; a rigid gondola or '
-            'parachute train starts stretched with initial.altitude = "float"'
+            'initial.stretch = "taut" is for trains of point bodies (a rigid gondola '
+            'train starts stretched with initial.altitude = "float"; a rigid parachute '
+            'train starts with stretch = "none")'
         )
     fixed = [i for i in range(model.n_nodes) if model.node_f[i, N_FIXED] != 0.0]
     if fixed not in ([], [0], [model.n_nodes - 1]):
@@ -263,6 +293,14 @@ def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.flo
             f'initial.stretch = "taut": the anchors {names} must be one, at an end of the '
             "train (between two anchors the tension is not set by the forces alone)"
         )
+    for item in model.scenario.train:
+        if isinstance(item, Anchor) and not np.array_equal(item.velocity, velocity):
+            raise ScenarioError(
+                f'initial.stretch = "taut": initial.velocity = {list(velocity)} is not the '
+                f"velocity {list(item.velocity)} of the anchor '{item.name}' (a train held "
+                "taut by an anchor moves with it)"
+            )
+    held = fixed[0] if fixed else None
     tilt = math.radians(init.tilt_deg)
     up = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
     n_links = len(model.link_i)
@@ -272,18 +310,20 @@ def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.flo
     for _ in range(_TAUT_PASSES):
         force, mass = external_forces(model, _straight(model, velocity, tension=tension))
         f = force @ up
-        below_f = np.cumsum(f)[:n_links]
-        if not fixed:
-            previous, tension = tension, np.cumsum(mass)[:n_links] * (f.sum() / mass.sum())
-            tension -= below_f
-        elif fixed == [0]:
-            previous, tension = tension, f.sum() - below_f
-        else:
-            previous, tension = tension, -below_f
-        tension = np.maximum(tension, 0.0)
-        if np.abs(tension - previous).max() <= 1e-14 * np.abs(tension).max():
-            break
-    return tension
+        slack = np.zeros(n_links, dtype=bool)
+        while True:
+            new = _part_tensions(f, mass, slack, held)
+            worst = int(np.argmin(np.where(slack, np.inf, new))) if n_links else 0
+            if not n_links or slack[worst] or new[worst] >= 0.0:
+                break
+            slack[worst] = True
+        previous, tension = tension, np.maximum(new, 0.0)
+        if np.abs(tension - previous).max(initial=0.0) <= 1e-14 * np.abs(tension).max(initial=0.0):
+            return tension
+    raise ScenarioError(
+        f'initial.stretch = "taut": the tensions did not settle in {_TAUT_PASSES} passes '
+        "(the stretch moves the train through forces that change too fast with altitude)"
+    )
 
 
 def float_state(model: Model) -> tuple[NDArray[np.float64], float]:
