@@ -13,7 +13,7 @@ from flighttrain.model.initial import initial_state
 from flighttrain.scenario.load import load_scenario
 from flighttrain.sim import events as ev
 from flighttrain.sim import sundials as sd
-from flighttrain.sim.driver import bandwidth, integrate, tolerances
+from flighttrain.sim.driver import Run, bandwidth, integrate, tolerances
 from flighttrain.sim.integrator import Counters, Solver
 
 
@@ -98,3 +98,18 @@ def test_ctrl_c_between_samples_stops_within_a_chunk() -> None:
     # the same step sequence up to the stop: the kept samples are the whole run's
     np.testing.assert_array_equal(run.t, whole.t[:n])
     np.testing.assert_array_equal(run.y, whole.y[:n])
+
+
+def test_a_run_that_needs_exactly_its_budget_completes() -> None:
+    """The samples after the last step need no step (CVODE interpolates them), so a
+    budget equal to the steps a run takes is enough, and one less is not."""
+    sc = load_scenario("ripstitch-pull")
+    needed = integrate(build_model(sc)).counters.steps
+
+    def run(budget: int) -> Run:
+        solver = sc.solver.model_copy(update={"max_steps": budget})
+        return integrate(build_model(sc.model_copy(update={"solver": solver})))
+
+    exact, short = run(needed), run(needed - 1)
+    assert exact.complete and exact.counters.steps == needed
+    assert not short.complete and short.counters.steps == needed - 1

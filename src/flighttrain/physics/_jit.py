@@ -43,5 +43,7 @@ numba.config.CACHE_DIR = _cache_dir()  # type: ignore[attr-defined]
 
 
 def jit(fn: F) -> F:
-    """Compile `fn` in nopython mode, cached on disk so no run pays the compile twice."""
-    return cast(F, numba.njit(cache=True, fastmath=False, error_model="numpy")(fn))
+    """Compile `fn` in nopython mode, cached on disk so no run pays the compile twice.
+    A call releases the GIL (it touches no Python object), so runs in threads, such as a
+    Dask worker's, integrate in parallel."""
+    return cast(F, numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy")(fn))

@@ -179,7 +179,8 @@ _CV_NORMAL, _CV_TSTOP_RETURN, _CV_ROOT_RETURN, _CV_TOO_MUCH_WORK = 1, 1, 2, -1
 F_CVODE = 0  #: `advance_outputs` entry points: address of CVode
 F_GET_STEPS = 1  #: CVodeGetNumSteps
 F_SET_MAX_STEPS = 2  #: CVodeSetMaxNumSteps
-F_SIZE = 3
+F_GET_TIME = 3  #: CVodeGetCurrentTime
+F_SIZE = 4
 
 _I8P = ir.IntType(8).as_pointer()
 _F8P = ir.DoubleType().as_pointer()
@@ -207,8 +208,9 @@ def _cvode_typing(
 
 
 def _long_call_typing(typingctx: Any, fn: Any, mem: Any, value: Any) -> Any:
-    """int f(void *mem, long value) at the address `fn`: CVodeSetMaxNumSteps; with a long *
-    as `value`, CVodeGetNumSteps (the same calling convention for a 64-bit address)."""
+    """int f(void *mem, long value) at the address `fn`: CVodeSetMaxNumSteps; with an
+    address as `value`, CVodeGetNumSteps (long *) and CVodeGetCurrentTime (double *): a
+    pointer and a 64-bit integer pass alike on the x86-64 and AArch64 C conventions."""
 
     def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
         f, m, v = args
@@ -245,13 +247,15 @@ def advance_outputs(
     t_stop: float,
 ) -> tuple[int, int, int, int]:
     """Integrate through outputs[i:], storing each reached output in t_out[k], y_out[k]
-    (y is the NumPy view of the N_Vector y_handle), with at most `limit` (>= 1) steps in
-    all: CVode's own step limit is set to what is left before each call.
+    (y is the NumPy view of the N_Vector y_handle), with at most `limit` (>= 0) steps in
+    all: CVode's own step limit is set to what is left before each call. Outputs that
+    need no further step (at or before CVODE's internal time) are still taken once the
+    steps are used up.
 
     Returns (i, k, flag, steps taken) after the first CVode flag that ends the loop: a
     failure (< 0), a root, the stop time, the last output, or the step limit
     (CV_TOO_MUCH_WORK, inside an output interval or between two). tret[0] and y then
-    hold where CVODE is; count is scratch for the step count.
+    hold where CVODE is; tret[1] and count are scratch.
     """
     start = _steps_taken(fns, mem, count)
     allowed = -1
@@ -259,8 +263,11 @@ def advance_outputs(
     while i < len(outputs):
         left = limit - (_steps_taken(fns, mem, count) - start)
         if left <= 0:
-            flag = _CV_TOO_MUCH_WORK
-            break
+            _long_call(fns[F_GET_TIME], mem, tret.ctypes.data + 8)  # into tret[1]
+            if outputs[i] > tret[1]:
+                flag = _CV_TOO_MUCH_WORK
+                break
+            left = 1  # CVode interpolates there without a step (0 would mean 500)
         if left != allowed:
             _long_call(fns[F_SET_MAX_STEPS], mem, left)
             allowed = left

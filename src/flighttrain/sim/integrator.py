@@ -100,9 +100,10 @@ class Solver:
         #: the output loop's C entry points, and its scratch for t and the step count
         self._fns = np.zeros(cb.F_SIZE, dtype=np.int64)
         for k, name in ((cb.F_CVODE, "CVode"), (cb.F_GET_STEPS, "CVodeGetNumSteps"),
-                        (cb.F_SET_MAX_STEPS, "CVodeSetMaxNumSteps")):  # fmt: skip
+                        (cb.F_SET_MAX_STEPS, "CVodeSetMaxNumSteps"),
+                        (cb.F_GET_TIME, "CVodeGetCurrentTime")):  # fmt: skip
             self._fns[k] = ctypes.cast(getattr(lib, name), ctypes.c_void_p).value or 0
-        self._tret = np.zeros(1)
+        self._tret = np.zeros(2)
         self._count_buf = np.zeros(1, dtype=np.int64)
         self._tol = tol
         h = self._handles = _Handles()
@@ -216,20 +217,20 @@ class Solver:
         i = k = 0
         t_stop = float(outputs[-1])
         while i < len(outputs):
-            if steps >= budget:  # the run's budget is used up: stop where it got to
-                t_out[k], y_out[k] = tret[0], self.y_np
-                k += 1
-                ok, message = False, sd.MESSAGES[sd.CV_TOO_MUCH_WORK]
-                break
             i, k, flag, taken = cb.advance_outputs(
                 self._fns, mem, y, self.y_np, tret, self._count_buf, outputs, i, t_out, y_out,
-                k, min(self.CHUNK, budget - steps), t_stop,
+                k, max(0, min(self.CHUNK, budget - steps)), t_stop,
             )  # fmt: skip
             steps += taken
             if self._progress is not None and steps // every > reported:
                 reported = steps // every
                 self._progress(float(tret[0]))
             if flag == sd.CV_TOO_MUCH_WORK:  # a chunk of steps done, outputs left
+                if steps >= budget:  # the run's budget is used up: stop where it got to
+                    t_out[k], y_out[k] = tret[0], self.y_np
+                    k += 1
+                    ok, message = False, sd.MESSAGES[sd.CV_TOO_MUCH_WORK]
+                    break
                 if self._stop[0]:
                     t_out[k], y_out[k] = tret[0], self.y_np
                     k += 1

@@ -126,6 +126,7 @@ _SIGNATURES: dict[str, tuple[str, type | None, tuple[type, ...]]] = {
     "CVode": ("cvode", _int, (_vp, _real, _vp, _P(_real), _int)),
     "CVodeGetRootInfo": ("cvode", _int, (_vp, _P(_int))),
     "CVodeGetNumSteps": ("cvode", _int, (_vp, _P(_long))),
+    "CVodeGetCurrentTime": ("cvode", _int, (_vp, _P(_real))),
     "CVodeGetNumRhsEvals": ("cvode", _int, (_vp, _P(_long))),
     "CVodeGetNumJacEvals": ("cvode", _int, (_vp, _P(_long))),
     "CVodeFree": ("cvode", None, (_P(_vp),)),
