@@ -338,6 +338,10 @@ def compare(p: Pendulum, repeats: int = 1, tolerances: tuple[float, ...] = TOLER
     # stated accuracy, compare each code's cheapest run that meets it
     enough = [r for r in rows if r["error_m"] <= ACCURACY_M]
     cheap = min(enough, key=lambda r: r["wall_s"]) if enough and md_err <= ACCURACY_M else None
+    # the work-precision reading of the 10x target: the finest error flighttrain reaches
+    # in a tenth of MoorDyn's time (any coarser requirement is met 10x faster too)
+    fast = [r for r in rows if r["wall_s"] <= md.wall_s / 10.0]
+    finest = min(fast, key=lambda r: r["error_m"]) if fast else None
     return {
         "segments": p.segments,
         "release": p.release,
@@ -348,6 +352,7 @@ def compare(p: Pendulum, repeats: int = 1, tolerances: tuple[float, ...] = TOLER
         "speedup_at_matched_accuracy": md.wall_s / best["wall_s"] if best else None,
         "at_accuracy": {"accuracy_m": ACCURACY_M, "flighttrain": cheap},
         "speedup_at_accuracy": md.wall_s / cheap["wall_s"] if cheap else None,
+        "finest_error_at_a_tenth_m": finest["error_m"] if finest else None,
         "agreement_m": position_error(md, ref),
         "period_s": {
             "analytic": analytic_period(p),
@@ -355,6 +360,42 @@ def compare(p: Pendulum, repeats: int = 1, tolerances: tuple[float, ...] = TOLER
             "flighttrain_reference": measured_period(ref),
         },
     }
+
+
+def plot_work_precision(cases: list[dict], path: str) -> None:  # type: ignore[type-arg]
+    """Wall time against error for each `compare` result: flighttrain's tolerance ladder
+    (a curve) and MoorDyn at its stable step (a point), one panel per release and
+    segment count, with the 1-mm accuracy and a tenth of MoorDyn's time marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    releases = sorted({c["release"] for c in cases}, key=RELEASES.index)
+    segments = sorted({c["segments"] for c in cases})
+    fig, axes = plt.subplots(
+        len(releases), len(segments), figsize=(3.2 * len(segments), 3.0 * len(releases)),
+        sharex=True, sharey=True, squeeze=False,
+    )  # fmt: skip
+    for c in cases:
+        ax = axes[releases.index(c["release"])][segments.index(c["segments"])]
+        ft = c["flighttrain"]
+        ax.loglog([r["error_m"] for r in ft], [r["wall_s"] for r in ft], "o-", ms=3,
+                  label="flighttrain (rtol ladder)")  # fmt: skip
+        md = c["moordyn"]
+        ax.loglog([md["error_m"]], [md["wall_s"]], "s", color="C3", label="MoorDyn RK4, CFL 0.2")
+        ax.axhline(md["wall_s"] / 10.0, color="C3", lw=0.8, ls=":", label="MoorDyn / 10")
+        ax.axvline(ACCURACY_M, color="0.5", lw=0.8, ls="--", label="1 mm")
+        ax.set_title(f"{c['release']} release, {c['segments']} segments", fontsize=9)
+        ax.grid(True, which="major", lw=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("bob position error [m]")
+    for row in axes:
+        row[0].set_ylabel("wall time for 10 s [s]")
+    axes[0][0].legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main(argv: list[str]) -> int:

@@ -186,12 +186,13 @@ def targets(result: dict[str, Any]) -> list[dict[str, Any]]:
     if md:
         for r in md:
             case = f"MoorDyn, {r.get('release', 'slack')} release, {r['segments']} seg"
-            s = r["speedup_at_matched_accuracy"]
-            add(f"speed-up over {case}, equal error", s, ">= 10",
-                None if s is None else s >= 10.0)  # fmt: skip
+            s = r["speedup_at_matched_accuracy"]  # None: no rtol of the ladder got there
+            add(f"speed-up over {case}, equal error", s, ">= 10", s is not None and s >= 10.0)
             s = r["speedup_at_accuracy"]
             add(f"speed-up over {case}, 1 mm", s, ">= 10",
                 None if s is None else s >= 10.0)  # fmt: skip
+            e = r.get("finest_error_at_a_tenth_m")
+            add(f"finest error in a tenth of {case} [m]", e, "(reading)", None)
     for r in result.get("fresh_process", []):
         add(f"fresh process {r['preset']} [s]", r["total_s"], "< 3", r["total_s"] < 3.0)
     return out
@@ -247,6 +248,17 @@ def main(argv: list[str]) -> int:
     full = not a.names and not a.quick
     stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
     print(f"saved {measure.save('suite.json' if full else f'runs/suite-{stamp}.json', result)}")
+    md = result.get("moordyn", {}).get("cases")
+    if md:  # the work-precision figure: docs/figures for the full record, else beside it
+        import moordyn_pendulum as mp
+
+        fig = (
+            measure.ROOT / "docs" / "figures" / "speed-moordyn.png"
+            if full
+            else measure.RESULTS / "runs" / f"moordyn-{stamp}.png"
+        )
+        mp.plot_work_precision(md, str(fig))
+        print(f"saved {fig}")
     return 0
 
 
