@@ -58,6 +58,12 @@ def _tensions(model: Model) -> np.ndarray:
     return model.link_f[:, L_EA] * strain
 
 
+def _round_off(ea: float, l0: float, m_node: float) -> float:
+    """Acceleration [m/s^2] that the round-off of positions near the 1-km start altitude
+    (a few ulp) makes on a line node: ulp(z) times its stiffness 2 EA / l0 over its mass."""
+    return 4 * np.spacing(1000.0) * 2 * ea / (l0 * m_node)
+
+
 @pytest.mark.parametrize("tilt", [0.0, 10.0, 35.0])
 def test_pendulum_released_taut_carries_the_weight_component(tilt: float) -> None:
     m, length, segments, rho_l, ea = 5.0, 20.0, 10, 0.0015, 66000.0
@@ -72,7 +78,7 @@ def test_pendulum_released_taut_carries_the_weight_component(tilt: float) -> Non
     # positions (a few ulp of the 1-km altitude) times a node's stiffness over its mass
     acc = _along_line_acceleration(model, tilt)
     l0 = length / segments
-    round_off = 4 * np.spacing(1000.0) * 2 * ea / (l0 * rho_l * l0)
+    round_off = _round_off(ea, l0, rho_l * l0)
     assert round_off < 1e-5 * G0
     assert np.abs(acc).max() < round_off
 
@@ -94,9 +100,7 @@ def test_free_train_accelerates_as_one_body() -> None:
         assert abs(acc[0]) > 1.0  # the case has a net force: a genuine check of the split
         # equal to the round-off of the positions times a node's stiffness over its mass
         l0, m_node = 10.0 / 4, 0.01 * 10.0 / 4
-        np.testing.assert_allclose(
-            acc, acc[0], rtol=0, atol=4 * np.spacing(1000.0) * 2 * 5e4 / (l0 * m_node)
-        )
+        np.testing.assert_allclose(acc, acc[0], rtol=0, atol=_round_off(5e4, l0, m_node))
         assert (_tensions(model) > 0.0).all()
 
 
@@ -105,7 +109,7 @@ def test_tethered_balloon_above_its_anchor() -> None:
     train = [anchor("winch"), tether("line", 30.0, 6, 0.02, 2e4), balloon("balloon")]
     model = build_model(_taut(train, tilt_deg=5.0))
     acc = _along_line_acceleration(model, 5.0)
-    assert np.abs(acc[1:]).max() < 1e-6 * G0  # round-off: ulp(z) 2 EA / (l0 m_node) ~ 1e-8
+    assert np.abs(acc[1:]).max() < _round_off(2e4, 5.0, 0.02 * 5.0)
     tension = _tensions(model)
     assert (tension > 100.0).all()  # 2-m helium balloon: about 300 N of lift
     # each segment holds one interior node's weight component less than the one above
@@ -175,7 +179,7 @@ def test_a_link_that_would_push_goes_slack_and_the_parts_move_apart() -> None:
     assert slack[0] and not slack[1:].any()  # the lower riser's bottom segment only
     acc = _along_line_acceleration(model, 0.0)
     l0, m_node = 2.5, 0.01 * 2.5
-    atol = 4 * np.spacing(1000.0) * 2 * 5e4 / (l0 * m_node)
+    atol = _round_off(5e4, l0, m_node)
     # the part above the slack link (nodes 1..5) moves as one; node 0 falls on its own
     np.testing.assert_allclose(acc[1:], acc[1], rtol=0, atol=atol)
     assert abs(acc[0] - acc[1]) > 1.0
@@ -187,8 +191,7 @@ def test_an_anchored_train_must_move_with_its_anchor() -> None:
     with pytest.raises(ScenarioError, match=r"is not the velocity \[0.0, 0.0, -2.0\]"):
         initial_state(build_model(_taut(train)))
     model = build_model(_taut(train, velocity=(0.0, 0.0, -2.0)))  # moving with it: held
-    round_off = 4 * np.spacing(1000.0) * 2 * 1e4 / (5.0 * 0.05)  # ulp(z) 2 EA / (l0 m_node)
-    assert np.abs(_along_line_acceleration(model, 0.0)[:-1]).max() < round_off
+    assert np.abs(_along_line_acceleration(model, 0.0)[:-1]).max() < _round_off(1e4, 5.0, 0.05)
 
 
 def test_float_refuses_a_ripstitch_that_would_start_torn() -> None:
