@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from flighttrain.model.forces import rhs
 from flighttrain.model.jacobian import jacobian_add
 from flighttrain.physics._jit import jit
+from flighttrain.sim import sundials as sd
 from flighttrain.sim.events import segment_events
 
 M_N = 0  #: number of states
@@ -173,8 +174,8 @@ def _root_callback(t: float, y_v: Any, g_out: Any, user: Any) -> int:
 
 # --- the output loop: CVode called from compiled code, once per output time ----------
 
-#: CVODE's return flags (sim/sundials.py holds their messages)
-_CV_NORMAL, _CV_TSTOP_RETURN, _CV_ROOT_RETURN, _CV_TOO_MUCH_WORK = 1, 1, 2, -1
+_CV_NORMAL, _CV_TSTOP_RETURN = sd.CV_NORMAL, sd.CV_TSTOP_RETURN  # CVODE's, as sd declares them
+_CV_ROOT_RETURN, _CV_TOO_MUCH_WORK = sd.CV_ROOT_RETURN, sd.CV_TOO_MUCH_WORK
 
 F_CVODE = 0  #: `advance_outputs` entry points: address of CVode
 F_GET_STEPS = 1  #: CVodeGetNumSteps
