@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import flighttrain
-from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.model.build import Model, build_model
 from flighttrain.results.diagnostics import link_tensions, swing_angles
 from flighttrain.scenario.schema import Scenario
@@ -81,7 +81,7 @@ def observables(model: Model, run: Run, tether: str) -> dict[str, NDArray[np.flo
         "tension": link_tensions(model, run.y, run.link_active)[:, model.item_links[tether][-1]],
     }
     if model.rigid:
-        o = int(model.layout.node_offset[0]) + gd.RS_QUAT
+        o = int(model.layout.node_offset[0]) + lay.RS_QUAT
         out["quaternion"] = run.y[:, o : o + 4]
     return out
 

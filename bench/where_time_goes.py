@@ -25,26 +25,28 @@ import numba
 import numpy as np
 
 import measure
+from flighttrain.model import band as bd
 from flighttrain.model.build import Model, build_model
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
-from flighttrain.model.jacobian import jacobian, jacobian_add
+from flighttrain.model.jacobian import jacobian_add
 from flighttrain.scenario.load import load_scenario
-from flighttrain.sim.driver import integrate
+from flighttrain.sim.driver import bandwidth, integrate
 
 CALLS = 100_000
 
 
 @numba.njit(cache=False)
-def _kernel_loop(n, t, y, ydot, *args):  # type: ignore[no-untyped-def]
+def _kernel_loop(n, t, y, ydot, core):  # type: ignore[no-untyped-def]
     for _ in range(n):
-        rhs(t, y, ydot, *args)
+        rhs(t, y, ydot, core)
 
 
 @numba.njit(cache=False)
-def _jacobian_loop(n, t, y, jac, *args):  # type: ignore[no-untyped-def]
+def _jacobian_loop(n, t, y, jac, core):  # type: ignore[no-untyped-def]
     for _ in range(n):
-        jacobian_add(t, y, jac, *args)  # what the C callback calls (it zeroes the band)
+        jac.cols[:, :] = 0.0  # as the C callback does
+        jacobian_add(t, y, jac, core)
 
 
 def _per_call(fn: Any, calls: int) -> float:
@@ -56,25 +58,29 @@ def _per_call(fn: Any, calls: int) -> float:
 
 def call_costs(model: Model) -> dict[str, float]:
     """Microseconds per rhs / Jacobian evaluation, by calling path."""
-    args = model.args()
+    core = model.core()
     y = initial_state(model)
     ydot = np.zeros_like(y)
-    jac = np.zeros((len(y), len(y)))
+    jac = bd.empty(len(y), *bandwidth(model))
     t = 0.5
-    _kernel_loop(1, t, y, ydot, *args)
-    _jacobian_loop(1, t, y, jac, *args)
+    _kernel_loop(1, t, y, ydot, core)
+    _jacobian_loop(1, t, y, jac, core)
     start = time.perf_counter()
-    _kernel_loop(CALLS, t, y, ydot, *args)
+    _kernel_loop(CALLS, t, y, ydot, core)
     kernel = 1e6 * (time.perf_counter() - start) / CALLS
     start = time.perf_counter()
-    _jacobian_loop(CALLS // 10, t, y, jac, *args)
+    _jacobian_loop(CALLS // 10, t, y, jac, core)
     jac_kernel = 1e6 * (time.perf_counter() - start) / (CALLS // 10)
+
+    def jacobian_from_python() -> None:
+        jac.cols[:, :] = 0.0
+        jacobian_add(t, y, jac, core)
 
     return {
         "rhs_kernel_us": kernel,
-        "rhs_from_python_us": _per_call(lambda: rhs(t, y, ydot, *args), CALLS),
+        "rhs_from_python_us": _per_call(lambda: rhs(t, y, ydot, core), CALLS),
         "jacobian_kernel_us": jac_kernel,
-        "jacobian_from_python_us": _per_call(lambda: jacobian(t, y, jac, *args), CALLS // 10),
+        "jacobian_from_python_us": _per_call(jacobian_from_python, CALLS // 10),
         "states": float(len(y)),
     }
 

@@ -79,7 +79,7 @@ def test_radius_table_acceleration(phase: float, frac: float) -> None:
     model = build_model(parse_scenario(_balloon_only(infl, frac)))
     y = np.array([0.0, 0.0, 1000.0, 1.0, 0.0, -3.0, phase])
     ydot = np.zeros(7)
-    rhs(2.0, y, ydot, *model.args())
+    rhs(2.0, y, ydot, model.core())
     expected = _expected(
         1000.0, np.array([1.0, 0.0, -3.0]), 0.01 + 11.99 * 0.4, 11.99 / 5, frac, phase
     )
@@ -118,7 +118,7 @@ def test_static_lift_is_lift_gas_only(frac: float) -> None:
     model = build_model(parse_scenario(sc))
     y = np.array([0.0, 0.0, 1000.0, 0.0, 0.0, 0.0, 0.0])
     ydot = np.zeros(7)
-    rhs(50.0, y, ydot, *model.args())
+    rhs(50.0, y, ydot, model.core())
     p, temp, rho, _ = _ambient(1000.0)
     vol = 4.0 / 3.0 * math.pi * 12.0**3
     m_gas = vol * (frac * p / (R_HE * temp) + (1 - frac) * rho)

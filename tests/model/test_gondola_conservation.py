@@ -30,7 +30,7 @@ import pytest
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
-from flighttrain.model.gondola import GondolaParams, accelerations
+from flighttrain.model.gondola_params import GondolaParams, accelerations
 
 RTOL, ATOL = 1e-11, 1e-12
 T_END = 20.0

@@ -137,9 +137,10 @@ def call_kane(pk, x, loads, g):
 @pytest.fixture(scope="module")
 def gondola():
     """The module under test; a missing module fails the comparison tests, not the self-checks."""
-    from flighttrain.model import gondola as mod
+    from flighttrain.model import gondola_params as mod
+    from flighttrain.model.layout import RS_SIZE
 
-    assert mod.STATE_SIZE == 23
+    assert RS_SIZE == 23
     return mod
 
 

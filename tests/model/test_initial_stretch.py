@@ -43,7 +43,7 @@ def _along_line_acceleration(model: Model, tilt_deg: float) -> np.ndarray:
     """Each node's acceleration at t = 0 along the train's line (upward) [m/s^2]."""
     y = initial_state(model)
     ydot = np.zeros_like(y)
-    rhs(0.0, y, ydot, *model.args())
+    rhs(0.0, y, ydot, model.core())
     tilt = math.radians(tilt_deg)
     up = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
     acc = np.array([ydot[o + 3 : o + 6] for o in model.layout.node_offset])

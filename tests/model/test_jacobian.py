@@ -1,6 +1,6 @@
 """Analytic Jacobian against central finite differences of the right-hand side.
 
-`jacobian.jacobian` claims to be exact for tether tension and for quadratic drag in
+`jacobian.jacobian_add` claims to be exact for tether tension and for quadratic drag in
 velocity, and to omit density vs altitude, the added-mass rate, tether cross-flow drag
 and vortex shedding. A train with no balloon, no drag and no added mass has none of the
 omitted terms: there the whole matrix must match. In the descent preset only the entries
@@ -14,14 +14,15 @@ from conftest import anchor, make_scenario, point_mass, tether
 from flighttrain.model import layout as lay
 from flighttrain.model.build import Model, build_model
 from flighttrain.model.forces import rhs
-from flighttrain.model.jacobian import jacobian
+from flighttrain.model.jacobian import dense_jacobian
 from flighttrain.scenario.load import load_scenario
+from flighttrain.sim.driver import bandwidth
 
 H = 1e-6  # central-difference step [m] and [m/s]
 
 
 def _fd_jacobian(model: Model, t: float, y: np.ndarray) -> np.ndarray:
-    args = model.args()
+    core = model.core()
     n = len(y)
     out = np.zeros((n, n))
     fp = np.zeros(n)
@@ -31,16 +32,15 @@ def _fd_jacobian(model: Model, t: float, y: np.ndarray) -> np.ndarray:
         ym = y.copy()
         yp[k] += H
         ym[k] -= H
-        rhs(t, yp, fp, *args)
-        rhs(t, ym, fm, *args)
+        rhs(t, yp, fp, core)
+        rhs(t, ym, fm, core)
         out[:, k] = (fp - fm) / (2 * H)
     return out
 
 
 def _analytic(model: Model, t: float, y: np.ndarray) -> np.ndarray:
-    jac = np.zeros((len(y), len(y)))
-    jacobian(t, y, jac, *model.args())
-    return jac
+    # in the band the solver uses: an entry it would drop fails the comparison
+    return dense_jacobian(t, y, model.core(), bandwidth(model))
 
 
 def _raw_tensions(model: Model, y: np.ndarray) -> np.ndarray:

@@ -23,6 +23,7 @@ from scipy.spatial.transform import Rotation
 
 from conftest import G0, zero_crossings
 from flighttrain.environment import AtmosphereTable, get_environment
+from flighttrain.model import layout as lay
 from flighttrain.model import parachute as pc
 from flighttrain.model import wind_field as wf
 from flighttrain.model.wind_setup import wind_table
@@ -73,7 +74,7 @@ def rhs(
     hold: bool = False,
 ) -> Callable[[float, Array], Array]:
     """The block's right-hand side; `hold` freezes the mass centre (a wind-tunnel sting)."""
-    out = np.zeros(pc.STATE_SIZE)
+    out = np.zeros(lay.PS_SIZE)
 
     def f(t: float, y: Array) -> Array:
         pc.rates(t, y, 0, pf, *f_attach, atm, wind_tab, t, out)

@@ -12,15 +12,15 @@ from typing import Any
 import numpy as np
 import pytest
 
-from flighttrain.model import parachute as chute
+from flighttrain.model import layout as lay
 from flighttrain.model.build import build_model
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import terminal_descent_speed
-from flighttrain.model.jacobian import jacobian
+from flighttrain.model.jacobian import dense_jacobian
 from flighttrain.results.dataset import build_dataset
 from flighttrain.scenario.load import load_scenario
 from flighttrain.scenario.schema import Scenario
-from flighttrain.sim.driver import integrate
+from flighttrain.sim.driver import bandwidth, integrate
 
 
 def _pair(t_end: float, tilt_deg: float = 0.0) -> tuple[Scenario, Scenario]:
@@ -58,7 +58,7 @@ def test_held_at_zero_incidence_it_is_the_point_mass_parachute() -> None:
         zr = rr.y[:, mr.layout.node_offset[mr.node_index(name)] + 2]
         assert np.max(np.abs(zp - zr)) < 1e-5, name
     o = mr.layout.node_offset[-1]
-    q = rr.y[:, o + chute.PS_QUAT : o + chute.PS_QUAT + 4]
+    q = rr.y[:, o + lay.PS_QUAT : o + lay.PS_QUAT + 4]
     assert np.max(np.abs(q - [1.0, 0.0, 0.0, 0.0])) < 1e-12  # it never turned
 
 
@@ -79,9 +79,8 @@ def test_jacobian_matches_finite_differences_in_the_parachute_block() -> None:
     y[o + 10 : o + 13] = rng.normal(0.0, 0.3, 3)  # tumbling a little
     y[o + 3 : o + 6] += rng.normal(0.0, 1.0, 3)
     n = len(y)
-    jac = np.zeros((n, n))
-    args = model.args()
-    jacobian(0.0, y, jac, *args)
+    core = model.core()
+    jac = dense_jacobian(0.0, y, core, bandwidth(model))
     cols = list(range(int(model.layout.node_offset[-2]), n))
     f_p, f_m = np.zeros(n), np.zeros(n)
     fd = np.zeros((n, len(cols)))
@@ -90,8 +89,8 @@ def test_jacobian_matches_finite_differences_in_the_parachute_block() -> None:
         yp, ym = y.copy(), y.copy()
         yp[k] += h
         ym[k] -= h
-        rhs(0.0, yp, f_p, *args)
-        rhs(0.0, ym, f_m, *args)
+        rhs(0.0, yp, f_p, core)
+        rhs(0.0, ym, f_m, core)
         fd[:, c] = (f_p - f_m) / (2 * h)
     # each row against its own largest entry (what a Newton step on that row sees): the
     # model's columns here are forward differences with steps 1.5e-8 max(1, |y|), so

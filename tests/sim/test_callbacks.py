@@ -2,7 +2,7 @@
 from Python: the same right-hand side, Jacobian band and root values to the last bit,
 on random states, through the SUNDIALS vectors and band matrix the solver itself uses.
 The band must also hold every non-zero of the Jacobian (else the solver would drop
-couplings silently)."""
+couplings silently, or the Jacobian would write outside its storage)."""
 
 import ctypes
 from collections.abc import Iterator
@@ -13,12 +13,14 @@ import pytest
 from flighttrain.model.build import Model, build_model
 from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
-from flighttrain.model.jacobian import jacobian
+from flighttrain.model.jacobian import dense_jacobian
 from flighttrain.scenario.load import load_scenario
+from flighttrain.sim import callback_api as api
 from flighttrain.sim import callbacks as cb
 from flighttrain.sim import events as ev
 from flighttrain.sim import sundials as sd
 from flighttrain.sim.driver import bandwidth
+from flighttrain.sim.native import record_table
 
 PRESETS = ("descent-fast", "pointing-gust", "mars-deployment")
 
@@ -37,12 +39,7 @@ class _Sundials:
         self.smu = lib.SUNBandMatrix_StoredUpperBandwidth(self.a)
         data = ctypes.cast(lib.SUNBandMatrix_Data(self.a), ctypes.POINTER(ctypes.c_double))
         self.band = np.ctypeslib.as_array(data, (n * self.ldim,))
-
-    def pack(self, tables: cb.Tables, bands: tuple[int, int]) -> None:
-        t = tables.table
-        t[cb.M_NV_OFF], t[cb.M_BAND_OFF] = self.lib.nvector_data_offset, self.lib.band_data_offset
-        t[cb.M_LDIM], t[cb.M_SMU] = self.ldim, self.smu
-        t[cb.M_ML], t[cb.M_MU] = bands
+        self.header = api.header_words(lib, n, self.a, *bands)
 
     def close(self) -> None:
         self.lib.SUNMatDestroy(self.a)
@@ -68,48 +65,51 @@ def test_callbacks_equal_the_kernels_bit_for_bit(preset: str) -> None:
         ev.Event("T", ev.LINK_TENSION, 0, value=10.0),
         ev.Event("d", ev.DISTANCE, 0, model.n_nodes - 1, value=5.0),
     ]
-    ints, vals = ev.event_table(watched)
-    args = model.args()
-    packed = cb.Tables(n)
-    packed.bind(args, ints, vals)
+    core = model.core(events=ev.event_table(watched))
+    data = cb.SegmentData(core, [0] * len(watched))
     s = _Sundials(n, bands)
-    s.pack(packed, bands)
+    s.header[api.H_DATA] = data.address
+    s.header[api.H_NROOTS] = len(watched)  # what Solver.run writes
+    user = s.header.ctypes.data
     rng = np.random.default_rng(7)
-    c = cb.compiled()
+    rhs_c, jac_c, roots_c = cb._compiled()
     try:
         for y in _states(model, rng):
             t = float(rng.uniform(0.0, 5.0))
             s.y_np[:] = y
             expected = np.zeros(n)
-            rhs(t, y.copy(), expected, *args)
-            assert c.rhs.ctypes(t, s.y, s.f, packed.address) == 0
+            rhs(t, y.copy(), expected, model.core())
+            assert rhs_c.ctypes(t, s.y, s.f, user) == 0
             np.testing.assert_array_equal(s.f_np, expected)
 
-            dense = np.zeros((n, n))
-            jacobian(t, y.copy(), dense, *args)
-            s.band[:] = np.nan
-            c.jacobian.ctypes(t, s.y, s.f, s.a, packed.address, None, None, None)
-            i, j = np.nonzero(dense)
+            # the whole matrix (every column's band as wide as the matrix): its
+            # non-zeros must lie in the solver's band, and the band must equal it there
+            full = dense_jacobian(t, y.copy(), model.core(), (n - 1, n - 1))
+            i, j = np.nonzero(full)
             assert np.all((i - j <= ml) & (j - i <= mu)), "Jacobian entries outside the band"
+            s.band[:] = np.nan
+            assert jac_c.ctypes(t, s.y, s.f, s.a, user, None, None, None) == 0
             for col in range(n):
                 rows = np.arange(max(0, col - mu), min(n, col + ml + 1))
                 stored = s.band[col * s.ldim + s.smu + rows - col]
-                np.testing.assert_array_equal(stored, dense[rows, col])
+                np.testing.assert_array_equal(stored, full[rows, col])
 
-            g = np.zeros(len(vals))
-            ya, r = np.zeros(n), np.zeros((3, 3))
-            ev.segment_events(args, ints, vals, ya, r, y, g)
-            out = np.full(len(vals), np.nan)
+            g = np.zeros(len(watched))
+            ev.event_values(y, model.core(events=ev.event_table(watched)), g)
+            out = np.full(len(watched), np.nan)
             out_p = out.ctypes.data_as(ctypes.c_void_p)
-            assert c.root.ctypes(0.0, s.y, out_p, packed.address) == 0
+            assert roots_c.ctypes(0.0, s.y, out_p, user) == 0
             np.testing.assert_array_equal(out, g)
     finally:
         s.close()
 
 
-def test_pack_names_a_mistyped_argument() -> None:
+def test_record_table_names_a_mistyped_field() -> None:
     model = build_model(load_scenario("descent-fast"))
-    args = list(model.args())
-    args[1] = args[1].astype(np.int32)
-    with pytest.raises(TypeError, match="model argument 1"):
-        cb.Tables(model.layout.size).bind(tuple(args), *ev.event_table([]))
+    core = model.core()
+    bad = core._replace(node_off=core.node_off.astype(np.int32))
+    with pytest.raises(TypeError, match=r"Core\.node_off: int32 1-d, expected a C-contiguous i8"):
+        record_table(bad)
+    strided = core._replace(atm=np.repeat(core.atm, 2)[::2])
+    with pytest.raises(TypeError, match=r"Core\.atm: float64 1-d, expected a C-contiguous f8"):
+        record_table(strided)

@@ -14,8 +14,9 @@ from numpy.typing import NDArray
 
 from flighttrain.model import control as ct
 from flighttrain.model import gondola as gd
-from flighttrain.model.build import GW_ARG, Model, build_model
-from flighttrain.model.forces import rhs
+from flighttrain.model import layout as lay
+from flighttrain.model.build import Model, build_model
+from flighttrain.model.forces import commanded, rhs
 from flighttrain.physics import quaternion as quat
 from flighttrain.scenario.load import parse_scenario, preset_text
 from flighttrain.scenario.schema import Estimator as EstimatorSpec
@@ -60,21 +61,21 @@ def pointing(
 def pointing_error(model: Model, run: Run) -> NDArray[np.float64]:
     """Angle [rad] from the camera boresight to the line of sight to the target."""
     o = int(model.layout.node_offset[0])
-    target = run.ctl_f[ct.CF_C_TARGET : ct.CF_C_TARGET + 3]
-    gw = np.zeros((gd.GW_ROWS, gd.N_SPEEDS))
+    target = run.ctl_f[lay.CF_C_TARGET : lay.CF_C_TARGET + 3]
+    gw = np.zeros((lay.GW_ROWS, lay.N_SPEEDS))
     out = np.empty(len(run.t))
     for i, y in enumerate(run.y):
         gd.rigid_system(y, o, model.gon_f, (0.0,) * 3, (0.0,) * 3, 0.0, gw, np.zeros((3, 3)))
         pos, _, c1 = ct.camera_kinematics(y, o, model.gon_f, gw)
         los = target - np.array(pos)
-        bore = gw[gd.GW_R : gd.GW_R + 3, :3] @ np.array(c1)
+        bore = gw[lay.GW_R : lay.GW_R + 3, :3] @ np.array(c1)
         out[i] = math.atan2(np.linalg.norm(np.cross(bore, los)), float(bore @ los))
     return out
 
 
 def attitude(model: Model, run: Run) -> NDArray[np.float64]:
     """(n, 3) rotation vector [rad] of the gondola from its initial attitude (G axes)."""
-    o = int(model.layout.node_offset[0]) + gd.RS_QUAT
+    o = int(model.layout.node_offset[0]) + lay.RS_QUAT
     q0 = run.y[0, o : o + 4]
     return np.array([error_vector(q0, y[o : o + 4]) for y in run.y])
 
@@ -118,8 +119,8 @@ def test_discrete_ideal_at_500_hz_agrees_with_continuous(acceleration: str) -> N
         rate_max = np.abs(np.diff(tau, axis=0)).max(axis=0) * rate  # max |dtau/dt|
         half = 0.5 / rate
         cf = run_d.ctl_f
-        bound_e = 2.0 * half * rate_max[3:].max() / cf[ct.CF_C_KP]
-        bound_a = 2.0 * half * rate_max[:3].max() / cf[ct.CF_W_KP : ct.CF_W_KP + 3].min()
+        bound_e = 2.0 * half * rate_max[3:].max() / cf[lay.CF_C_KP]
+        bound_a = 2.0 * half * rate_max[:3].max() / cf[lay.CF_W_KP : lay.CF_W_KP + 3].min()
         de = np.abs(pointing_error(disc, run_d) - e_c).max()
         da = np.abs(attitude(disc, run_d) - a_c).max()
         diffs[rate] = (de, da)
@@ -151,10 +152,10 @@ def test_held_torque_is_constant_between_ticks() -> None:
     o = int(model.layout.node_offset[0])
     held = run.ctl_f.copy()
     k = int(np.searchsorted(run.control_times, 1.5 + 1e-9)) - 1
-    held[ct.CF_HELD : ct.CF_HELD + 5] = run.control_torques[k]
+    held[lay.CF_HELD : lay.CF_HELD + 5] = run.control_torques[k]
     cont = run.ctl_f.copy()
-    cont[ct.CF_MODE] = ct.MODE_CONTINUOUS
-    rows = np.r_[o + gd.RS_OMEGA : o + gd.RS_OMEGA + 3, o + gd.RS_WHEEL_RATE : o + 19]
+    cont[lay.CF_MODE] = lay.MODE_CONTINUOUS
+    rows = np.r_[o + lay.RS_OMEGA : o + lay.RS_OMEGA + 3, o + lay.RS_WHEEL_RATE : o + 19]
     h = 1.0 / model.scenario.solver.output_rate
     for t_s, window in ((1.52, (1.5, 1.55)), (1.58, (1.55, 1.6))):
         i = round(t_s / h)
@@ -163,11 +164,12 @@ def test_held_torque_is_constant_between_ticks() -> None:
         ydot = {}
         for name, cf in (("held", held), ("cont", cont)):
             yd = np.zeros(model.layout.size)
-            args = model.args(None, cf, window)
-            rhs(run.t[i], run.y[i], yd, *args)
+            core = model.core(None, cf, window)
+            rhs(run.t[i], run.y[i], yd, core)
             ydot[name] = yd[rows]
-            if name == "held":  # the motor commands the rhs applied
-                cmd = args[GW_ARG][gd.GW_ROWS + 3, :5]
+            if name == "held":  # the motor commands the rhs applies
+                cmd = np.zeros(5)
+                commanded(run.t[i], run.y[i], core, cmd)
                 assert np.array_equal(cmd, run.control_torques[k])
         # the integrated motion is the held torque's, not the state feedback's
         assert np.abs(ydot["held"] - trajectory[rows]).max() < 1e-5
@@ -210,9 +212,9 @@ def test_complementary_filter_steady_error(gain: float) -> None:
     # 1e-8 rad against sigma_st = 4.8e-6 rad). Measured ratio: 1.02 (k = 0.05), 1.01.
     dt, n = 0.01, 20_000
     spec = EstimatorSpec(kind="noisy", filter_gain=gain, seed=1)
-    y = np.zeros(gd.STATE_SIZE)
+    y = np.zeros(lay.RS_SIZE)
     q = quat.from_axis_angle(np.array([1.0, 2.0, 3.0]), 0.7)
-    y[gd.RS_QUAT : gd.RS_QUAT + 4] = q
+    y[lay.RS_QUAT : lay.RS_QUAT + 4] = q
     est = Estimator(spec, 0)
     err = np.array([error_vector(q, est.update(i * dt, y)[6:10]) for i in range(n)])
     steady = err[round(10.0 / gain) :]  # after ten filter time constants
@@ -229,15 +231,15 @@ def test_complementary_filter_bias_offset() -> None:
     dt, n, gain = 0.01, 20_000, 0.05
     bias = np.array([1e-5, -2e-5, 0.0])
     spec = EstimatorSpec(kind="noisy", filter_gain=gain, gyro_bias=tuple(bias), seed=2)
-    y = np.zeros(gd.STATE_SIZE)
-    y[gd.RS_QUAT] = 1.0
+    y = np.zeros(lay.RS_SIZE)
+    y[lay.RS_QUAT] = 1.0
     est = Estimator(spec, 0)
     err = np.array([error_vector(y[6:10], est.update(i * dt, y)[6:10]) for i in range(n)])
     mean = err[round(10.0 / gain) :].mean(axis=0)
     expected = (1.0 - gain) * bias * dt / gain
     assert np.abs(mean - expected).max() < 0.1 * np.abs(expected).max()
     # the rate it reports is the raw gyro reading
-    assert np.abs(est.update(n * dt, y)[gd.RS_OMEGA : gd.RS_OMEGA + 3] - bias).max() < 1e-5
+    assert np.abs(est.update(n * dt, y)[lay.RS_OMEGA : lay.RS_OMEGA + 3] - bias).max() < 1e-5
 
 
 def test_noisy_estimator_in_the_closed_loop() -> None:
@@ -253,7 +255,7 @@ def test_noisy_estimator_in_the_closed_loop() -> None:
     run = integrate(model)
     assert run.complete
     assert np.allclose(run.t, run.control_times, rtol=0.0, atol=1e-12)
-    o = int(model.layout.node_offset[0]) + gd.RS_QUAT
+    o = int(model.layout.node_offset[0]) + lay.RS_QUAT
     err = np.array(
         [
             error_vector(y[o : o + 4], e[:4])

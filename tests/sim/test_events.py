@@ -55,11 +55,11 @@ def _altitude_gap(model: Model, y: np.ndarray) -> float:
 def _locate(model: Model, run: Run, t_event: float, g, direction: int):  # type: ignore[no-untyped-def]
     """Restart from the last sample before t_event with DOP853; return (t_root, dense)."""
     k = int(np.searchsorted(run.t, t_event)) - 1
-    args = model.args()
+    core = model.core()
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         out = np.zeros_like(y)
-        rhs(t, y, out, *args)
+        rhs(t, y, out, core)
         return out
 
     def event(t: float, y: np.ndarray) -> float:

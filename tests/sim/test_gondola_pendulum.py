@@ -53,7 +53,7 @@ import numpy as np
 import pytest
 
 from conftest import G0, anchor, scenario_dict, tether, zero_crossings
-from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.model.build import build_model
 from flighttrain.scenario.load import parse_scenario
 from flighttrain.sim.driver import integrate
@@ -154,7 +154,7 @@ def run_pendulum(length: float, theta0: float, pred: dict[str, float], t_end: fl
     run = integrate(model)
     assert run.complete, run.message
     o = int(model.layout.node_offset[0])
-    return run.t, run.y[:, o : o + gd.STATE_SIZE]
+    return run.t, run.y[:, o : o + lay.RS_SIZE]
 
 
 def measured_period(t: np.ndarray, pitch: np.ndarray) -> float:
@@ -172,7 +172,7 @@ def swings() -> dict[float, tuple[dict[str, float], float, np.ndarray, np.ndarra
     for length in (1e-3, 1e-4):
         pred = prediction(length)
         t, x = run_pendulum(length, theta0, pred, N_PERIODS * pred["t_link"] + 0.2)
-        pitch = 2.0 * np.arctan2(x[:, gd.RS_QUAT + 2], x[:, gd.RS_QUAT])
+        pitch = 2.0 * np.arctan2(x[:, lay.RS_QUAT + 2], x[:, lay.RS_QUAT])
         out[length] = (pred, measured_period(t, pitch), t, x)
     return out
 
@@ -200,9 +200,9 @@ def test_swing_is_planar_and_internal_rotors_stay_inertial(swings) -> None:
     """What the inertia derivation relies on: a planar swing about b2, wheel 2 and the
     camera not turning with it (absolute rates about b2 zero), wheels 1 and 3 idle."""
     pred, _, t, x = swings[1e-3]
-    q = x[:, gd.RS_QUAT : gd.RS_QUAT + 4]
-    w = x[:, gd.RS_OMEGA : gd.RS_OMEGA + 3]
-    om = x[:, gd.RS_WHEEL_RATE : gd.RS_WHEEL_RATE + 3]
+    q = x[:, lay.RS_QUAT : lay.RS_QUAT + 4]
+    w = x[:, lay.RS_OMEGA : lay.RS_OMEGA + 3]
+    om = x[:, lay.RS_WHEEL_RATE : lay.RS_WHEEL_RATE + 3]
     swing_rate = float(np.max(np.abs(w[:, 1])))
     pitch = 2.0 * np.arctan2(q[:, 2], q[:, 0])
     out_of_plane = float(np.max(np.abs(q[:, [1, 3]])))
@@ -210,9 +210,9 @@ def test_swing_is_planar_and_internal_rotors_stay_inertial(swings) -> None:
     others = float(np.max(np.abs(om[:, [0, 2]])))
     # camera: omega_C . b2 = omega_2 - phi-dot (e_phi = -b2 at theta = 0), i.e. phi - pitch
     # stays at its initial value -theta0 (phi starts at 0)
-    cam_abs = float(np.max(np.abs(w[:, 1] - x[:, gd.RS_PHI_RATE])))
-    cam_angle = float(np.max(np.abs(x[:, gd.RS_PHI] - pitch + pitch[0])))
-    theta = float(np.max(np.abs(x[:, gd.RS_THETA])))
+    cam_abs = float(np.max(np.abs(w[:, 1] - x[:, lay.RS_PHI_RATE])))
+    cam_angle = float(np.max(np.abs(x[:, lay.RS_PHI] - pitch + pitch[0])))
+    theta = float(np.max(np.abs(x[:, lay.RS_THETA])))
     # no dissipation to speak of: the amplitude over the last period is still theta0
     last = t > t[-1] - pred["t_link"]
     amp = float(np.max(np.abs(pitch[last]))) / math.radians(THETA0_DEG) - 1.0

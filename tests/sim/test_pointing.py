@@ -10,8 +10,8 @@ from scipy.optimize import brentq
 import flighttrain
 from flighttrain.model.build import build_model
 from flighttrain.model.forces import rhs, wind_time
-from flighttrain.model.gondola import SPEED_STATES
 from flighttrain.model.initial import initial_state
+from flighttrain.model.layout import SPEED_STATES
 from flighttrain.model.wind_field import wind
 from flighttrain.results.summary import summarize
 from flighttrain.scenario.load import load_scenario
@@ -41,7 +41,7 @@ def test_float_state_is_a_static_equilibrium() -> None:
     model = build_model(load_scenario("pointing-gust"))
     y0 = initial_state(model)
     ydot = np.zeros_like(y0)
-    rhs(0.0, y0, ydot, *model.args())
+    rhs(0.0, y0, ydot, model.core())
     o = model.layout.node_offset
     accel = [ydot[o[0] + SPEED_STATES]] + [ydot[k + 3 : k + 6] for k in o[1:]]
     # every acceleration vanishes to round-off: node positions near z = 2000 m carry
@@ -55,7 +55,7 @@ def test_gust_edges_are_restarts_and_each_segment_reads_its_own_side() -> None:
     # the windows are the ones the driver's segments get, through Model.args
     model = build_model(load_scenario("pointing-gust"))
     assert {1.0, 3.0} <= set(model.breakpoints)
-    window = {seg: model.args(wwin=seg)[11] for seg in [(0.0, 1.0), (1.0, 3.0), (3.0, 30.0)]}
+    window = {seg: model.core(wwin=seg).wwin for seg in [(0.0, 1.0), (1.0, 3.0), (3.0, 30.0)]}
     assert wind(model.wind, wind_time(1.0, window[(0.0, 1.0)]), 2000.0) == (0.0, 0.0, 0.0)
     assert wind(model.wind, wind_time(1.0, window[(1.0, 3.0)]), 2000.0) == (20.0, 0.0, 0.0)
     assert wind(model.wind, wind_time(3.0, window[(1.0, 3.0)]), 2000.0) == (20.0, 0.0, 0.0)

@@ -8,45 +8,62 @@ import signal
 import numpy as np
 import pytest
 
-from flighttrain.model.build import build_model
+from flighttrain.model.build import Model, build_model
 from flighttrain.model.initial import initial_state
 from flighttrain.scenario.load import load_scenario
 from flighttrain.sim import events as ev
 from flighttrain.sim import sundials as sd
+from flighttrain.sim.callbacks import SegmentData, system
 from flighttrain.sim.driver import Run, bandwidth, integrate, tolerances
-from flighttrain.sim.integrator import Counters, Solver
+from flighttrain.sim.integrator import Solver
 
 
-def _solver() -> tuple[Solver, tuple[np.ndarray, ...], np.ndarray]:
+def _solver() -> tuple[Solver, Model, np.ndarray]:
     model = build_model(load_scenario("descent-fast"))
-    solver = Solver(model.layout.size, tolerances(model), bandwidth(model), Counters())
-    return solver, model.args(), initial_state(model)
+    solver = Solver(system(model.layout.size, bandwidth(model)), tolerances(model))
+    return solver, model, initial_state(model)
+
+
+def _segment(model: Model, rows: list[ev.Event]) -> SegmentData:
+    return SegmentData(model.core(events=ev.event_table(rows)), [e.direction for e in rows])
 
 
 def test_two_roots_at_once_are_both_reported() -> None:
-    solver, args, y0 = _solver()
+    solver, model, y0 = _solver()
     z0 = float(y0[2])
     # the same condition twice: the gondola 0.5 m lower than it starts, falling
     rows = [ev.Event(n, ev.ALTITUDE, 0, value=z0 - 0.5, direction=-1) for n in ("a", "b")]
+    data = _segment(model, rows)
     with solver:
-        step = solver.run(args, ev.event_table(rows), [-1, -1], 0.0, y0, np.zeros(0), 5.0)
+        step = solver.run(0.0, y0, np.zeros(0), 5.0, data.address, data.directions)
     assert step.events == (0, 1)
     assert step.y[-1, 2] == pytest.approx(z0 - 0.5, abs=1e-6)  # located where it holds
 
 
 def test_directions_must_match_the_events() -> None:
-    solver, args, y0 = _solver()
+    _, model, _ = _solver()
     rows = [ev.Event("a", ev.ALTITUDE, 0, value=0.0)] * 3
-    with solver, pytest.raises(ValueError, match="3 events but 1 directions"):
-        solver.run(args, ev.event_table(rows), [0], 0.0, y0, np.zeros(0), 1.0)
+    with pytest.raises(ValueError, match="3 events but 1 directions"):
+        SegmentData(model.core(events=ev.event_table(rows)), [0])
+
+
+def test_a_root_count_the_record_does_not_have_fails_the_integration() -> None:
+    """The solver watching more roots than the record has events would read past the
+    record's rows: the root callback refuses instead (CVODE: root function failed)."""
+    solver, model, y0 = _solver()
+    data = _segment(model, [ev.Event("a", ev.ALTITUDE, 0, value=0.0, direction=-1)])
+    with solver:
+        step = solver.run(0.0, y0, np.zeros(0), 1.0, data.address, [-1, -1])
+    assert not step.ok and step.message == sd.MESSAGES[-12]
 
 
 def test_a_closed_solver_refuses_to_run() -> None:
-    solver, args, y0 = _solver()
+    solver, model, y0 = _solver()
     solver.close()
     solver.close()  # twice is harmless
+    data = _segment(model, [])
     with pytest.raises(sd.SundialsError, match="closed"):
-        solver.run(args, ev.event_table([]), [], 0.0, y0, np.zeros(0), 1.0)
+        solver.run(0.0, y0, np.zeros(0), 1.0, data.address)
 
 
 def test_the_step_budget_holds_inside_a_segment() -> None:

@@ -296,9 +296,9 @@ def test_slack_tether_carries_no_compression(segments: int, zeta: float) -> None
     y = np.concatenate([ds.node_position.values, ds.node_velocity.values], axis=-1)
     y = y.reshape(len(ds.time), -1)  # no balloon: [x, y, z, vx, vy, vz] per node
     ydot = np.zeros(model.layout.size)
-    t, args, accel = ds.time.values, model.args(), []
+    t, core, accel = ds.time.values, model.core(), []
     for k in np.flatnonzero(slack[:, 0]):
-        rhs(float(t[k]), y[k], ydot, *args)
+        rhs(float(t[k]), y[k], ydot, core)
         accel.append(ydot[3:6].copy())
     # a = (0, 0, -g0) exactly: the only force left is the bob's weight (round-off only)
     np.testing.assert_allclose(np.array(accel), [[0.0, 0.0, -G0]] * len(accel), rtol=0, atol=1e-12)

@@ -17,8 +17,7 @@ from flighttrain.constants import MOLAR_MASS, specific_gas_constant
 from flighttrain.environment import AtmosphereTable, get_environment
 from flighttrain.model import layout as lay
 from flighttrain.model import parachute as chute
-from flighttrain.model.control import CF_COLS
-from flighttrain.model.gondola import GW_EXTRA, GW_ROWS, N_SPEEDS, STATE_SIZE, gondola_array
+from flighttrain.model.gondola_params import gondola_array
 from flighttrain.model.wind_setup import wind_table
 from flighttrain.physics.tether import damping_from_ratio
 from flighttrain.scenario.schema import (
@@ -32,9 +31,6 @@ from flighttrain.scenario.schema import (
     Scenario,
     Tether,
 )
-
-#: position of the rigid gondola's scratch `gw` in the tuple `Model.args` returns
-GW_ARG = 14
 
 
 @dataclass(frozen=True)
@@ -59,28 +55,28 @@ class Model:
     item_links: dict[str, list[int]]
     #: times where the right-hand side has a kink (inflation knots, gust edges) [s]
     breakpoints: list[float] = field(default_factory=list)
-    #: rigid gondola parameters (model.gondola.GF_*), empty without one
+    #: rigid gondola parameters (model.layout GF_*), empty without one
     gon_f: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     #: prescribed anchor velocity changes: (node, times [s], velocities (n, 3) [m/s])
     anchor_schedule: list[tuple[int, NDArray[np.float64], NDArray[np.float64]]] = field(
         default_factory=list
     )
-    #: controller parameters (model.control.CF_*); completed by model.control_setup
-    ctl_f: NDArray[np.float64] = field(default_factory=lambda: np.zeros(CF_COLS))
+    #: controller parameters (model.layout CF_*); completed by model.control_setup
+    ctl_f: NDArray[np.float64] = field(default_factory=lambda: np.zeros(lay.CF_COLS))
     #: unstretched length of every link once deployed [m] (link_f[:, L_L0] holds the
     #: stowed length of a tether packed until a timeline `deploy`)
     deployed_l0: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
-    #: rigid parachute parameters (model.parachute.PF_* and its table), empty without one
+    #: rigid parachute parameters (model.layout PF_*, then its table), empty without one
     par_f: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     @property
     def rigid(self) -> bool:
-        """True if the bottom body is a rigid gondola (its block: model.gondola.RS_*)."""
+        """True if the bottom body is a rigid gondola (its block: model.layout RS_*)."""
         return self.gon_f.shape[0] > 0
 
     @property
     def rigid_top(self) -> bool:
-        """True if the top body is a rigid parachute (its block: model.parachute.PS_*)."""
+        """True if the top body is a rigid parachute (its block: model.layout PS_*)."""
         return self.par_f.shape[0] > 0
 
     @property
@@ -88,36 +84,42 @@ class Model:
         """Number of nodes (bodies and interior tether nodes)."""
         return int(self.node_f.shape[0])
 
-    def args(
+    def core(
         self,
         link_f: NDArray[np.float64] | None = None,
         ctl_f: NDArray[np.float64] | None = None,
         wwin: tuple[float, float] = (-np.inf, np.inf),
         bal_f: NDArray[np.float64] | None = None,
         node_f: NDArray[np.float64] | None = None,
-    ) -> tuple[NDArray[Any], ...]:
-        """The argument tuple of `forces.rhs` / `jacobian.jacobian` after (t, y, out);
-        the tables a run changes as it goes (links, controller, balloon, nodes) can be
+        events: tuple[NDArray[np.int64], NDArray[np.float64]] | None = None,
+    ) -> lay.Core:
+        """The record of the numeric core's arrays (model.layout.Core), with fresh
+        scratch; the tables a run changes as it goes (links, controller, balloon, nodes),
+        the segment's wind window [s] and its event rows (sim.events.event_table) can be
         given for the segment."""
-        work = np.zeros((self.n_nodes + len(self.bal_i), 4))
-        return (
-            self.node_f if node_f is None else node_f,
-            self.layout.node_offset,
-            self.link_i,
-            self.link_f if link_f is None else link_f,
-            self.bal_i,
-            self.bal_f if bal_f is None else bal_f,
-            self.infl,
-            self.atm,
-            self.wind,
-            self.gon_f,
-            self.ctl_f if ctl_f is None else ctl_f,
+        ev_i, ev_v = (
+            events if events is not None else (np.zeros((0, lay.EV_COLS), np.int64), np.zeros(0))
+        )
+        return lay.Core(
+            node_f=self.node_f if node_f is None else node_f,
+            node_off=self.layout.node_offset,
+            link_i=self.link_i,
+            link_f=self.link_f if link_f is None else link_f,
+            bal_i=self.bal_i,
+            bal_f=self.bal_f if bal_f is None else bal_f,
+            infl=self.infl,
+            atm=self.atm,
+            wind=self.wind,
+            gon_f=self.gon_f,
+            ctl_f=self.ctl_f if ctl_f is None else ctl_f,
+            par_f=self.par_f,
             # a segment ending at a jump (gust edge, command step) reads its left limit
-            np.array([wwin[0], np.nextafter(wwin[1], -np.inf)], dtype=float),
-            work,
-            np.zeros(self.layout.size),
-            np.zeros((GW_ROWS + GW_EXTRA, N_SPEEDS)),
-            self.par_f,
+            wwin=np.array([wwin[0], np.nextafter(wwin[1], -np.inf)], dtype=float),
+            ev_i=np.ascontiguousarray(ev_i, dtype=np.int64).reshape(-1, lay.EV_COLS),
+            ev_v=np.ascontiguousarray(ev_v, dtype=float),
+            work=np.zeros((self.n_nodes + len(self.bal_i), lay.WK_COLS)),
+            ya=np.zeros(self.layout.size),
+            gw=np.zeros((lay.GW_ROWS + lay.GW_EXTRA, lay.N_SPEEDS)),
         )
 
     def node_index(self, item: str) -> int:
@@ -281,8 +283,8 @@ def build_model(scenario: Scenario) -> Model:
     layout = lay.StateLayout.for_chain(
         len(node_rows),
         balloon_nodes,
-        first_block=STATE_SIZE if rigid else 6,
-        last_block=chute.STATE_SIZE if rigid_top else 6,
+        first_block=lay.RS_SIZE if rigid else 6,
+        last_block=lay.PS_SIZE if rigid_top else 6,
     )
     node_f = np.array(node_rows, dtype=float).reshape(-1, lay.N_COLS)
     for node, m in end_mass.items():

@@ -29,37 +29,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.physics import quaternion as quat
+from flighttrain.physics import vector as vec3
 from flighttrain.physics._jit import jit
-
-# ctl_f columns
-CF_MODE = 0  #: 0 no control, 1 continuous, 2 held torques (zero-order hold)
-CF_HELD = 1  #: 5 held torques: wheels 1-3 [N m], tau_theta, tau_phi [N m]
-CF_W_ON = 6  #: wheel loop on (1) / off (0)
-CF_W_KP = 7  #: 3 proportional gains Gp per body axis [N m/rad]
-CF_W_KD = 10  #: 3 rate gains Gv [N m s/rad]
-CF_W_FL = 13  #: feedback linearisation (h_cancel) on the wheel loop
-CF_W_QUAT = 14  #: 4: commanded gondola attitude (scalar first)
-CF_C_ON = 18  #: camera loop on / off
-CF_C_KP = 19  #: [N m/rad]
-CF_C_KD = 20  #: [N m s/rad]
-CF_C_FL = 21  #: feedback linearisation on the camera loop
-CF_C_MODE = 22  #: 0 direction (with an optional step), 1 track a ground point
-CF_C_DIR0 = 23  #: 3: commanded boresight (unit, N) before the step
-CF_C_DIR1 = 26  #: 3: after the step
-CF_C_TSTEP = 29  #: step time [s] (inf: no step)
-CF_C_TARGET = 30  #: 3: inertial target point [m]
-#: acceleration fed to the command profiler: 0 none (constant velocity), 1 the whole
-#: gondola's (from its specific force), 2 the camera mass centre's (default)
-CF_C_ACCEL = 33
-CF_COLS = 34
 
 #: fraction of the wheel speed range over which the motor torque fades to zero
 SPEED_TAPER = 0.05
-
-MODE_OFF = 0
-MODE_CONTINUOUS = 1
-MODE_HELD = 2
 
 
 def derive_gains(frequency_hz: float, damping_ratio: float, inertia: float) -> tuple[float, float]:
@@ -76,18 +52,18 @@ def camera_kinematics(
 ) -> tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]:
     """(position, velocity of the camera mass centre in N, boresight c1 in G axes), with
     gw holding R and R_GC from `gondola.rigid_system`."""
-    d_g = gd._matvec(gw, gd.GW_RGC, gd._vec(gf, gd.GF_CAM_OFFSET))
-    h_c = gd._vec(gf, gd.GF_HINGE)
+    d_g = vec3.matvec(gw, lay.GW_RGC, vec3.vec(gf, lay.GF_CAM_OFFSET))
+    h_c = vec3.vec(gf, lay.GF_HINGE)
     p = (h_c[0] + d_g[0], h_c[1] + d_g[1], h_c[2] + d_g[2])
-    w = (y[o + gd.RS_OMEGA], y[o + gd.RS_OMEGA + 1], y[o + gd.RS_OMEGA + 2])
-    e_phi, _ = gd.gimbal_axes(y[o + gd.RS_THETA])
-    pd, td = y[o + gd.RS_PHI_RATE], y[o + gd.RS_THETA_RATE]
+    w = (y[o + lay.RS_OMEGA], y[o + lay.RS_OMEGA + 1], y[o + lay.RS_OMEGA + 2])
+    e_phi, _ = gd.gimbal_axes(y[o + lay.RS_THETA])
+    pd, td = y[o + lay.RS_PHI_RATE], y[o + lay.RS_THETA_RATE]
     wrel = (pd * e_phi[0], pd * e_phi[1], td)
-    a = gd._cross(w, p)
-    b = gd._cross(wrel, d_g)
-    pos = gd._matvec(gw, gd.GW_R, p)
-    vel = gd._matvec(gw, gd.GW_R, (a[0] + b[0], a[1] + b[1], a[2] + b[2]))
-    c1 = (gw[gd.GW_RGC, 0], gw[gd.GW_RGC + 1, 0], gw[gd.GW_RGC + 2, 0])
+    a = vec3.cross(w, p)
+    b = vec3.cross(wrel, d_g)
+    pos = vec3.matvec(gw, lay.GW_R, p)
+    vel = vec3.matvec(gw, lay.GW_R, (a[0] + b[0], a[1] + b[1], a[2] + b[2]))
+    c1 = (gw[lay.GW_RGC, 0], gw[lay.GW_RGC + 1, 0], gw[lay.GW_RGC + 2, 0])
     return (
         (y[o] + pos[0], y[o + 1] + pos[1], y[o + 2] + pos[2]),
         (y[o + 3] + vel[0], y[o + 4] + vel[1], y[o + 5] + vel[2]),
@@ -110,20 +86,20 @@ def camera_command(
     omega = l x dl/dt, alpha = l x d2l/dt2, with v, a the camera's velocity and
     acceleration (a from the accelerometers: the gondola's measured specific force).
     """
-    if cf[CF_C_MODE] == 0.0:
-        k = CF_C_DIR1 if t >= cf[CF_C_TSTEP] else CF_C_DIR0
+    if cf[lay.CF_C_MODE] == 0.0:
+        k = lay.CF_C_DIR1 if t >= cf[lay.CF_C_TSTEP] else lay.CF_C_DIR0
         return (cf[k], cf[k + 1], cf[k + 2]), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     r = (
-        cf[CF_C_TARGET] - pos[0],
-        cf[CF_C_TARGET + 1] - pos[1],
-        cf[CF_C_TARGET + 2] - pos[2],
+        cf[lay.CF_C_TARGET] - pos[0],
+        cf[lay.CF_C_TARGET + 1] - pos[1],
+        cf[lay.CF_C_TARGET + 2] - pos[2],
     )
-    d = math.sqrt(gd._dot(r, r))
+    d = math.sqrt(vec3.dot(r, r))
     lv = (r[0] / d, r[1] / d, r[2] / d)
-    lvv = gd._dot(lv, vel)
+    lvv = vec3.dot(lv, vel)
     ld = (-(vel[0] - lvv * lv[0]) / d, -(vel[1] - lvv * lv[1]) / d, -(vel[2] - lvv * lv[2]) / d)
-    ldv = gd._dot(ld, vel)
-    la = gd._dot(lv, acc)
+    ldv = vec3.dot(ld, vel)
+    la = vec3.dot(lv, acc)
     ldd = (
         (ld[0] * lvv + lv[0] * ldv - acc[0] + la * lv[0]) / d
         - (vel[0] - lvv * lv[0]) * lvv / (d * d),
@@ -132,7 +108,7 @@ def camera_command(
         (ld[2] * lvv + lv[2] * ldv - acc[2] + la * lv[2]) / d
         - (vel[2] - lvv * lv[2]) * lvv / (d * d),
     )
-    return lv, gd._cross(lv, ld), gd._cross(lv, ldd)
+    return lv, vec3.cross(lv, ld), vec3.cross(lv, ldd)
 
 
 @jit
@@ -151,41 +127,48 @@ def control_torques(
     acc [m/s^2] is the measured acceleration of the gondola (N)."""
     for k in range(5):
         out[k] = 0.0
-    w = (y[o + gd.RS_OMEGA], y[o + gd.RS_OMEGA + 1], y[o + gd.RS_OMEGA + 2])
-    if cf[CF_W_ON] != 0.0:
+    w = (y[o + lay.RS_OMEGA], y[o + lay.RS_OMEGA + 1], y[o + lay.RS_OMEGA + 2])
+    if cf[lay.CF_W_ON] != 0.0:
         q = quat.normalized((y[o + 6], y[o + 7], y[o + 8], y[o + 9]))
-        qc = (cf[CF_W_QUAT], cf[CF_W_QUAT + 1], cf[CF_W_QUAT + 2], cf[CF_W_QUAT + 3])
+        qc = (
+            cf[lay.CF_W_QUAT],
+            cf[lay.CF_W_QUAT + 1],
+            cf[lay.CF_W_QUAT + 2],
+            cf[lay.CF_W_QUAT + 3],
+        )
         err = quat.rotation_vector(quat.multiply(quat.conjugate(q), qc))  # G axes
-        fl = cf[CF_W_FL]
+        fl = cf[lay.CF_W_FL]
         for i in range(3):
-            tau = cf[CF_W_KP + i] * err[i] - cf[CF_W_KD + i] * w[i] + fl * gw[gd.GW_C, 3 + i]
+            tau = (
+                cf[lay.CF_W_KP + i] * err[i] - cf[lay.CF_W_KD + i] * w[i] + fl * gw[lay.GW_C, 3 + i]
+            )
             out[i] = -tau
-    if cf[CF_C_ON] != 0.0:
+    if cf[lay.CF_C_ON] != 0.0:
         pos, vel, c1 = camera_kinematics(y, o, gf, gw)
         l_n, w_n, a_n = camera_command(t, cf, pos, vel, acc)
-        l_g = gd._mat_t_vec(gw, gd.GW_R, l_n)
-        w_cmd = gd._mat_t_vec(gw, gd.GW_R, w_n)
-        a_cmd = gd._mat_t_vec(gw, gd.GW_R, a_n)
-        axis = gd._cross(c1, l_g)
-        s = math.sqrt(gd._dot(axis, axis))
-        ang = math.atan2(s, gd._dot(c1, l_g))
+        l_g = vec3.mat_t_vec(gw, lay.GW_R, l_n)
+        w_cmd = vec3.mat_t_vec(gw, lay.GW_R, w_n)
+        a_cmd = vec3.mat_t_vec(gw, lay.GW_R, a_n)
+        axis = vec3.cross(c1, l_g)
+        s = math.sqrt(vec3.dot(axis, axis))
+        ang = math.atan2(s, vec3.dot(c1, l_g))
         kr = ang / s if s > 0.0 else 0.0  # lambda theta_err = kr (c1 x l)
-        e_phi, _ = gd.gimbal_axes(y[o + gd.RS_THETA])
-        pd, td = y[o + gd.RS_PHI_RATE], y[o + gd.RS_THETA_RATE]
+        e_phi, _ = gd.gimbal_axes(y[o + lay.RS_THETA])
+        pd, td = y[o + lay.RS_PHI_RATE], y[o + lay.RS_THETA_RATE]
         wc = (w[0] + pd * e_phi[0], w[1] + pd * e_phi[1], w[2] + td)
         dw = (w_cmd[0] - wc[0], w_cmd[1] - wc[1], w_cmd[2] - wc[2])
-        roll = gd._dot(dw, c1)
+        roll = vec3.dot(dw, c1)
         dw = (dw[0] - roll * c1[0], dw[1] - roll * c1[1], dw[2] - roll * c1[2])
-        ja = gd._matvec(gw, gd.GW_JC, a_cmd)
-        kp, kd = cf[CF_C_KP], cf[CF_C_KD]
+        ja = vec3.matvec(gw, lay.GW_JC, a_cmd)
+        kp, kd = cf[lay.CF_C_KP], cf[lay.CF_C_KD]
         tv = (
             kp * kr * axis[0] + kd * dw[0] + ja[0],
             kp * kr * axis[1] + kd * dw[1] + ja[1],
             kp * kr * axis[2] + kd * dw[2] + ja[2],
         )
-        fl = cf[CF_C_FL]
-        out[3] = tv[2] + fl * gw[gd.GW_C, 9]
-        out[4] = e_phi[0] * tv[0] + e_phi[1] * tv[1] + fl * gw[gd.GW_C, 10]
+        fl = cf[lay.CF_C_FL]
+        out[3] = tv[2] + fl * gw[lay.GW_C, 9]
+        out[4] = e_phi[0] * tv[0] + e_phi[1] * tv[1] + fl * gw[lay.GW_C, 10]
 
 
 @jit
@@ -199,26 +182,75 @@ def applied_torques(
     """Generalised torques gen (11,) from commanded torques cmd (5,) after the actuator
     limits (torque clipped; near the top speed a wheel's accelerating torque fades to
     zero), plus wheel-bearing friction (viscous and tanh-regularised Coulomb)."""
-    for k in range(gd.N_SPEEDS):
+    for k in range(lay.N_SPEEDS):
         gen[k] = 0.0
-    t_max = gf[gd.GF_WHEEL_TORQUE_MAX]
-    s_max = gf[gd.GF_WHEEL_SPEED_MAX]
+    t_max = gf[lay.GF_WHEEL_TORQUE_MAX]
+    s_max = gf[lay.GF_WHEEL_SPEED_MAX]
     for i in range(3):
         tau = cmd[i]
         if t_max > 0.0:
             tau = min(max(tau, -t_max), t_max)
-        om = y[o + gd.RS_WHEEL_RATE + i]
+        om = y[o + lay.RS_WHEEL_RATE + i]
         if s_max > 0.0 and tau * om > 0.0:
             # a motor's torque fades as it nears its top speed: linear over the last
             # SPEED_TAPER of the range (continuous, so no chattering at the limit)
             tau *= min(max((s_max - abs(om)) / (SPEED_TAPER * s_max), 0.0), 1.0)
-        fric = gf[gd.GF_FRICTION_VISCOUS] * om
-        if gf[gd.GF_FRICTION_COULOMB] > 0.0:
-            fric += gf[gd.GF_FRICTION_COULOMB] * math.tanh(om / gf[gd.GF_FRICTION_SPEED])
+        fric = gf[lay.GF_FRICTION_VISCOUS] * om
+        if gf[lay.GF_FRICTION_COULOMB] > 0.0:
+            fric += gf[lay.GF_FRICTION_COULOMB] * math.tanh(om / gf[lay.GF_FRICTION_SPEED])
         gen[6 + i] = tau - fric
-    g_max = gf[gd.GF_GIMBAL_TORQUE_MAX]
+    g_max = gf[lay.GF_GIMBAL_TORQUE_MAX]
     for i in range(2):
         tau = cmd[3 + i]
         if g_max > 0.0:
             tau = min(max(tau, -g_max), g_max)
         gen[9 + i] = tau
+
+
+@jit
+def commanded_torques(
+    tc: float,
+    y: NDArray[np.float64],
+    o: int,
+    f_attach: tuple[float, float, float],
+    f_drag: tuple[float, float, float],
+    g: float,
+    gf: NDArray[np.float64],
+    cf: NDArray[np.float64],
+    gw: NDArray[np.float64],
+    cmd: NDArray[np.float64],
+) -> None:
+    """The torques the controller commands at time tc [s] and state y into cmd (5,):
+    wheels 1-3, tau_theta, tau_phi [N m], before the actuator limits (`applied_torques`).
+    The one place the right-hand side and the results take them from.
+
+    Assembles the rigid gondola's Kane system into gw[:GW_ROWS] (model.layout GW_*),
+    loaded by the tether force f_attach at H1, the drag f_drag at G+ [N] and gravity g
+    [m/s^2] (all N). Continuous mode (paper Eq. 7): the command profiler reads an ideal
+    accelerometer, chosen by cf[CF_C_ACCEL]: none, the whole gondola's specific force
+    plus gravity, or the camera mass centre's acceleration; the latter depends on the
+    torques it helps choose, so one fixed-point pass with the torques from the first.
+    Held mode: the torques of the last controller tick; off: zero.
+    """
+    sys = gw[: lay.GW_ROWS]
+    gd.rigid_system(y, o, gf, f_attach, f_drag, g, sys, gw[lay.GW_ROT : lay.GW_ROT + 3, :3])
+    mode = cf[lay.CF_MODE]
+    if mode == lay.MODE_CONTINUOUS:
+        m = gd.total_mass(gf)
+        acc = (
+            (f_attach[0] + f_drag[0]) / m,
+            (f_attach[1] + f_drag[1]) / m,
+            (f_attach[2] + f_drag[2]) / m - g,
+        )
+        if cf[lay.CF_C_ACCEL] == lay.ACCEL_NONE:
+            acc = (0.0, 0.0, 0.0)
+        control_torques(tc, y, o, gf, cf, sys, acc, cmd)
+        if cf[lay.CF_C_ACCEL] == lay.ACCEL_CAMERA:
+            gen = gw[lay.GW_GEN]
+            applied_torques(y, o, gf, cmd, gen)
+            gd.solve_speeds(sys, gen, gw[lay.GW_MWORK : lay.GW_MWORK + lay.N_SPEEDS])
+            acc = gd.camera_acceleration(y, o, gf, sys, sys[lay.GW_U])
+            control_torques(tc, y, o, gf, cf, sys, acc, cmd)
+    else:
+        for k in range(5):
+            cmd[k] = cf[lay.CF_HELD + k] if mode == lay.MODE_HELD else 0.0

@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 
 from flighttrain.model import control as ct
 from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.model.build import Model
 from flighttrain.scenario.load import ScenarioError
 from flighttrain.scenario.schema import LoopGains
@@ -27,9 +28,9 @@ def _unit(az_deg: float, el_deg: float) -> NDArray[np.float64]:
 def design_inertias(model: Model, y0: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
     """(wheel-loop inertias about b1, b2, b3, camera-loop inertia) [kg m^2] at y0."""
     o = int(model.layout.node_offset[0])
-    gw = np.zeros((gd.GW_ROWS, gd.N_SPEEDS))
+    gw = np.zeros((lay.GW_ROWS, lay.N_SPEEDS))
     gd.rigid_system(y0, o, model.gon_f, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, gw, np.zeros((3, 3)))
-    m = gw[gd.GW_M : gd.GW_M + gd.N_SPEEDS]
+    m = gw[lay.GW_M : lay.GW_M + lay.N_SPEEDS]
     w, r = slice(3, 6), slice(6, 11)
     schur = m[w, w] - m[w, r] @ np.linalg.solve(m[r, r], m[r, w])
     return np.diag(schur).copy(), float(m[10, 10])
@@ -43,31 +44,32 @@ def _gains(loop: LoopGains, inertia: float) -> tuple[float, float]:
 
 def control_array(model: Model, y0: NDArray[np.float64]) -> NDArray[np.float64]:
     """ctl_f for `model` started from y0 (all zero, control off, without [control])."""
-    cf = np.zeros(ct.CF_COLS)
+    cf = np.zeros(lay.CF_COLS)
     ctl = model.scenario.control
     if ctl is None or not model.rigid:
         return cf
     o = int(model.layout.node_offset[0])
-    cf[ct.CF_MODE] = ct.MODE_CONTINUOUS if ctl.mode == "continuous" else ct.MODE_HELD
+    cf[lay.CF_MODE] = lay.MODE_CONTINUOUS if ctl.mode == "continuous" else lay.MODE_HELD
     j_wheel, j_cam = design_inertias(model, y0)
-    cf[ct.CF_W_ON] = float(ctl.wheels.enabled)
+    cf[lay.CF_W_ON] = float(ctl.wheels.enabled)
     for i in range(3):
-        cf[ct.CF_W_KP + i], cf[ct.CF_W_KD + i] = _gains(ctl.wheels, j_wheel[i])
-    cf[ct.CF_W_FL] = float(ctl.wheels.feedback_linearization)
-    q0 = y0[o + gd.RS_QUAT : o + gd.RS_QUAT + 4]
-    cf[ct.CF_W_QUAT : ct.CF_W_QUAT + 4] = q0 if ctl.attitude == "initial" else ctl.attitude
-    cf[ct.CF_C_ON] = float(ctl.camera.enabled)
-    cf[ct.CF_C_KP], cf[ct.CF_C_KD] = _gains(ctl.camera, j_cam)
-    cf[ct.CF_C_FL] = float(ctl.camera.feedback_linearization)
+        cf[lay.CF_W_KP + i], cf[lay.CF_W_KD + i] = _gains(ctl.wheels, j_wheel[i])
+    cf[lay.CF_W_FL] = float(ctl.wheels.feedback_linearization)
+    q0 = y0[o + lay.RS_QUAT : o + lay.RS_QUAT + 4]
+    cf[lay.CF_W_QUAT : lay.CF_W_QUAT + 4] = q0 if ctl.attitude == "initial" else ctl.attitude
+    cf[lay.CF_C_ON] = float(ctl.camera.enabled)
+    cf[lay.CF_C_KP], cf[lay.CF_C_KD] = _gains(ctl.camera, j_cam)
+    cf[lay.CF_C_FL] = float(ctl.camera.feedback_linearization)
     cmd = ctl.command
     d0 = _unit(cmd.azimuth_deg, cmd.elevation_deg)
-    cf[ct.CF_C_DIR0 : ct.CF_C_DIR0 + 3] = d0
-    cf[ct.CF_C_DIR1 : ct.CF_C_DIR1 + 3] = _unit(cmd.step_azimuth_deg, cmd.step_elevation_deg)
-    cf[ct.CF_C_TSTEP] = math.inf if cmd.step_time is None else cmd.step_time
-    cf[ct.CF_C_ACCEL] = {"none": 0.0, "gondola": 1.0, "camera": 2.0}[cmd.acceleration]
+    cf[lay.CF_C_DIR0 : lay.CF_C_DIR0 + 3] = d0
+    cf[lay.CF_C_DIR1 : lay.CF_C_DIR1 + 3] = _unit(cmd.step_azimuth_deg, cmd.step_elevation_deg)
+    cf[lay.CF_C_TSTEP] = math.inf if cmd.step_time is None else cmd.step_time
+    accel = {"none": lay.ACCEL_NONE, "gondola": lay.ACCEL_GONDOLA, "camera": lay.ACCEL_CAMERA}
+    cf[lay.CF_C_ACCEL] = accel[cmd.acceleration]
     if cmd.kind == "target":
-        cf[ct.CF_C_MODE] = 1.0
-        gw = np.zeros((gd.GW_ROWS, gd.N_SPEEDS))
+        cf[lay.CF_C_MODE] = 1.0
+        gw = np.zeros((lay.GW_ROWS, lay.N_SPEEDS))
         gd.rigid_system(y0, o, model.gon_f, (0.0,) * 3, (0.0,) * 3, 0.0, gw, np.zeros((3, 3)))
         pos = np.array(ct.camera_kinematics(y0, o, model.gon_f, gw)[0])
         if cmd.point is not None:
@@ -80,5 +82,5 @@ def control_array(model: Model, y0: NDArray[np.float64]) -> NDArray[np.float64]:
         else:
             s = (model.scenario.ground_altitude - pos[2]) / d0[2]
             target = pos + s * d0
-        cf[ct.CF_C_TARGET : ct.CF_C_TARGET + 3] = target
+        cf[lay.CF_C_TARGET : lay.CF_C_TARGET + 3] = target
     return cf

@@ -15,28 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flighttrain.model.balloon_state import balloon_properties
-from flighttrain.model.control import (
-    CF_C_ACCEL,
-    CF_HELD,
-    CF_MODE,
-    MODE_CONTINUOUS,
-    MODE_HELD,
-    applied_torques,
-    control_torques,
-)
-from flighttrain.model.gondola import (
-    GF_CAM_MASS,
-    GF_DRAG_AREA,
-    GF_MASS,
-    GF_WHEEL_MASS,
-    GW_ROWS,
-    GW_U,
-    attachment,
-    camera_acceleration,
-    rigid_system,
-    solve_speeds,
-    write_rates,
-)
+from flighttrain.model.control import applied_torques, commanded_torques
+from flighttrain.model.gondola import attachment, camera_acceleration, solve_speeds, write_rates
 from flighttrain.model.layout import (
     B_AX,
     B_AY,
@@ -46,6 +26,13 @@ from flighttrain.model.layout import (
     B_SR,
     BI_NODE,
     BI_PHASE,
+    GF_DRAG_AREA,
+    GW_CMD,
+    GW_GEN,
+    GW_MWORK,
+    GW_ROT,
+    GW_ROWS,
+    GW_U,
     L_ACTIVE,
     L_CDL,
     L_DAMP,
@@ -68,6 +55,10 @@ from flighttrain.model.layout import (
     N_CDS,
     N_FIXED,
     N_MASS,
+    N_SPEEDS,
+    PS_SIZE,
+    WK_MASS,
+    Core,
 )
 from flighttrain.model.lookup import atmosphere
 from flighttrain.model.parachute import attachment as chute_attachment
@@ -78,6 +69,8 @@ from flighttrain.physics._jit import jit
 from flighttrain.physics.aero import cylinder_normal_drag, quadratic_drag
 from flighttrain.physics.balloon import buoyancy, shedding_force_magnitude, shedding_frequency
 from flighttrain.physics.tether import tension, tension_raw
+
+Vec3 = tuple[float, float, float]
 
 
 @jit
@@ -148,31 +141,22 @@ def link_tension(
 
 
 @jit
-def assemble(
-    t: float,
-    y: NDArray[np.float64],
-    node_f: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    bal_i: NDArray[np.int64],
-    bal_f: NDArray[np.float64],
-    infl: NDArray[np.float64],
-    atm: NDArray[np.float64],
-    wind_tab: NDArray[np.float64],
-    wwin: NDArray[np.float64],
-    force: NDArray[np.float64],
-    mass: NDArray[np.float64],
-    phase_rate: NDArray[np.float64],
-) -> None:
-    """Fill force (n_nodes, 3) [N], inertial mass (n_nodes,) [kg] and phase rates [rad/s].
+def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
+    """Fill core.work with every node's force [N] (columns WK_FORCE..+2) and inertial
+    mass [kg] (WK_MASS), and after the nodes, each balloon's shedding phase rate [rad/s]
+    (WK_PHASE_RATE), at state y (as the links see it: see `attachment_copy`).
 
-    The wind is read at t clamped to the segment window wwin = (t_start, the float just
-    below t_stop), see `Model.args`: a segment that ends at a gust edge sees the wind's
-    left limit there, the next one its right limit, so no step straddles the jump.
+    The wind is read at t clamped to the segment window core.wwin = (t_start, the float
+    just below t_stop), see `Model.core`: a segment that ends at a gust edge sees the
+    wind's left limit there, the next one its right limit, so no step straddles the jump.
     """
+    node_f, node_off, link_i, link_f = core.node_f, core.node_off, core.link_i, core.link_f
+    bal_i, bal_f, infl, atm, wind_tab = core.bal_i, core.bal_f, core.infl, core.atm, core.wind
     n_nodes = node_f.shape[0]
-    tw = wind_time(t, wwin)
+    force = core.work[:n_nodes, :3]
+    mass = core.work[:n_nodes, WK_MASS]
+    phase_rate = core.work[n_nodes:, 0]
+    tw = wind_time(t, core.wwin)
     # point masses: gravity (paper Eq. 3, W_i), quadratic drag, optional apparent mass
     for i in range(n_nodes):
         o = node_off[i]
@@ -269,7 +253,8 @@ def attachment_copy(
     r: NDArray[np.float64],
 ) -> None:
     """ya = y as the links see it: a rigid gondola's node position/velocity replaced by
-    its attachment point H1's, a rigid parachute's by its confluence point's."""
+    its attachment point H1's, a rigid parachute's by its confluence point's; r is (3, 3)
+    scratch."""
     ya[:] = y
     if gon_f.shape[0] > 0:
         o = node_off[0]
@@ -284,121 +269,87 @@ def attachment_copy(
 
 
 @jit
+def link_view(y: NDArray[np.float64], core: Core) -> NDArray[np.float64]:
+    """y as the links see it (`attachment_copy` into core.ya), or y itself when the
+    train has no rigid end body."""
+    if core.gon_f.shape[0] == 0 and core.par_f.shape[0] == 0:
+        return y
+    attachment_copy(
+        y, core.ya, core.node_off, core.gon_f, core.par_f, core.gw[GW_ROT : GW_ROT + 3, :3]
+    )
+    return core.ya
+
+
+@jit
 def wind_time(t: float, wwin: NDArray[np.float64]) -> float:
     """t clamped into the segment's wind window [wwin[0], wwin[1]] [s]."""
     return min(max(t, wwin[0]), wwin[1])
 
 
 @jit
-def rigid_gondola_rates(
-    t: float,
-    y: NDArray[np.float64],
-    ydot: NDArray[np.float64],
-    o: int,
-    f_attach: tuple[float, float, float],
-    gon_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    atm: NDArray[np.float64],
-    wind_tab: NDArray[np.float64],
-    wwin: NDArray[np.float64],
-    gw: NDArray[np.float64],
-) -> None:
-    """Rates of the rigid gondola block at y[o:o+23]: gravity and drag at G+, the tether
-    force f_attach at H1, motor torques from the controller (paper Eq. 1-3, 7)."""
-    _, _, rho, _, _, _, g = atmosphere(atm, y[o + 2])
-    ux, uy, uz = wind(wind_tab, wind_time(t, wwin), y[o + 2])
-    fd = quadratic_drag(rho, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz, gon_f[GF_DRAG_AREA])
-    sys = gw[:GW_ROWS]
-    rigid_system(y, o, gon_f, f_attach, fd, g, sys, gw[GW_ROWS : GW_ROWS + 3, :3])
-    cmd = gw[GW_ROWS + 3, :5]
-    gen = gw[GW_ROWS + 4]
-    m_work = gw[GW_ROWS + 5 : GW_ROWS + 16]
-    mode = ctl_f[CF_MODE]
-    if mode == MODE_CONTINUOUS:
-        # the command profiler reads an (ideal) accelerometer at the camera's mass
-        # centre. Its reading depends on the torques it helps choose: one fixed-point
-        # pass, with the torques from the whole gondola's specific force plus gravity
-        tc = wind_time(t, wwin)  # a command step is a restart, like a gust edge
-        m = gon_f[GF_MASS] + 3.0 * gon_f[GF_WHEEL_MASS] + gon_f[GF_CAM_MASS]
-        acc = ((f_attach[0] + fd[0]) / m, (f_attach[1] + fd[1]) / m, (f_attach[2] + fd[2]) / m - g)
-        if ctl_f[CF_C_ACCEL] == 0.0:
-            acc = (0.0, 0.0, 0.0)
-        control_torques(tc, y, o, gon_f, ctl_f, sys, acc, cmd)
-        if ctl_f[CF_C_ACCEL] == 2.0:
-            applied_torques(y, o, gon_f, cmd, gen)
-            solve_speeds(sys, gen, m_work)
-            acc = camera_acceleration(y, o, gon_f, sys, sys[GW_U])
-            control_torques(tc, y, o, gon_f, ctl_f, sys, acc, cmd)
-    else:
-        for k in range(5):
-            cmd[k] = ctl_f[CF_HELD + k] if mode == MODE_HELD else 0.0
-    applied_torques(y, o, gon_f, cmd, gen)
-    solve_speeds(sys, gen, m_work)
-    write_rates(y, o, gon_f, sys, ydot)
+def gondola_loads(t: float, y: NDArray[np.float64], core: Core) -> tuple[Vec3, float]:
+    """(drag at G+ [N], gravity g [m/s^2]) of the rigid gondola at (t, y)."""
+    o = core.node_off[0]
+    _, _, rho, _, _, _, g = atmosphere(core.atm, y[o + 2])
+    ux, uy, uz = wind(core.wind, wind_time(t, core.wwin), y[o + 2])
+    fd = quadratic_drag(rho, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz, core.gon_f[GF_DRAG_AREA])
+    return fd, g
 
 
 @jit
-def rhs(
-    t: float,
-    y: NDArray[np.float64],
-    ydot: NDArray[np.float64],
-    node_f: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    bal_i: NDArray[np.int64],
-    bal_f: NDArray[np.float64],
-    infl: NDArray[np.float64],
-    atm: NDArray[np.float64],
-    wind_tab: NDArray[np.float64],
-    gon_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    wwin: NDArray[np.float64],
-    work: NDArray[np.float64],
-    ya: NDArray[np.float64],
-    gw: NDArray[np.float64],
-    par_f: NDArray[np.float64],
+def rigid_gondola_rates(
+    t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], f_attach: Vec3, core: Core
 ) -> None:
-    """dy/dt of the whole train into ydot.
+    """Rates of the rigid gondola block (node 0): gravity and drag at G+, the tether
+    force f_attach [N] at H1, the motor torques the controller commands, after the
+    actuator limits (paper Eq. 1-3, 7)."""
+    o = core.node_off[0]
+    fd, g = gondola_loads(t, y, core)
+    gw = core.gw
+    cmd = gw[GW_CMD, :5]
+    # a command step is a restart, like a gust edge: the controller reads the clamped t
+    tc = wind_time(t, core.wwin)
+    commanded_torques(tc, y, o, f_attach, fd, g, core.gon_f, core.ctl_f, gw, cmd)
+    gen = gw[GW_GEN]
+    applied_torques(y, o, core.gon_f, cmd, gen)
+    sys = gw[:GW_ROWS]
+    solve_speeds(sys, gen, gw[GW_MWORK : GW_MWORK + N_SPEEDS])
+    write_rates(y, o, core.gon_f, sys, ydot)
 
-    `work` is scratch of shape (n_nodes + n_balloons, 4). With a rigid gondola (gon_f
-    non-empty; it is node 0) `ya` (n_states,) receives y with node 0's position and
-    velocity replaced by the attachment point H1's, so the tether sees H1, and `gw`
-    (GW_ROWS + GW_EXTRA, 11) is the rigid block's scratch; after a call its row
-    GW_ROWS + 3 holds the commanded torques (results/pointing.py reads them there). With
-    a rigid parachute (par_f non-empty; the top node) `ya` sees its confluence point and
-    its 13 rates come from model.parachute.rates.
+
+@jit
+def rhs(t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], core: Core) -> None:
+    """dy/dt of the whole train into ydot, from the record `core` (model.layout.Core).
+
+    With a rigid gondola (gon_f non-empty; it is node 0) the tether sees its attachment
+    point H1 (`link_view`) and its 23 rates come from `rigid_gondola_rates`; with a rigid
+    parachute (par_f non-empty; the top node) the riser sees its confluence point and its
+    13 rates come from model.parachute.rates. Only the record's scratch is written.
     """
+    node_f, node_off = core.node_f, core.node_off
     n_nodes = node_f.shape[0]
-    force = work[:n_nodes, :3]
-    mass = work[:n_nodes, 3]
-    phase_rate = work[n_nodes:, 0]
-    rigid = gon_f.shape[0] > 0
-    rigid_top = par_f.shape[0] > 0
-    yt = y
-    if rigid or rigid_top:
-        attachment_copy(y, ya, node_off, gon_f, par_f, gw[GW_ROWS : GW_ROWS + 3, :3])
-        yt = ya
-    assemble(
-        t, yt, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm, wind_tab, wwin,
-        force, mass, phase_rate,
-    )  # fmt: skip
+    force = core.work[:n_nodes, :3]
+    mass = core.work[:n_nodes, WK_MASS]
+    phase_rate = core.work[n_nodes:, 0]
+    rigid = core.gon_f.shape[0] > 0
+    rigid_top = core.par_f.shape[0] > 0
+    assemble(t, link_view(y, core), core)
     first = 0
     if rigid:
         f_att = (force[0, 0], force[0, 1], force[0, 2])
-        rigid_gondola_rates(t, y, ydot, node_off[0], f_att, gon_f, ctl_f, atm, wind_tab, wwin, gw)
+        rigid_gondola_rates(t, y, ydot, f_att, core)
         first = 1
     last = n_nodes
     if rigid_top:
         last = n_nodes - 1
         fx, fy, fz = force[last, 0], force[last, 1], force[last, 2]
-        tw = wind_time(t, wwin)
+        tw = wind_time(t, core.wwin)
         o_top = int(node_off[last])
         if node_f[last, N_FIXED] != 0.0:  # landed (a released part): it stays
-            for k in range(13):
+            for k in range(PS_SIZE):
                 ydot[o_top + k] = 0.0
         else:
-            chute_rates(t, y, o_top, par_f, fx, fy, fz, atm, wind_tab, tw, ydot)
+            chute_rates(t, y, o_top, core.par_f, fx, fy, fz, core.atm, core.wind, tw, ydot)
     for i in range(first, last):
         o = node_off[i]
         for k in range(3):
@@ -407,5 +358,33 @@ def rhs(
                 ydot[o + 3 + k] = 0.0
             else:
                 ydot[o + 3 + k] = force[i, k] / mass[i]
+    bal_i = core.bal_i
     for b in range(bal_i.shape[0]):
         ydot[bal_i[b, BI_PHASE]] = phase_rate[b]
+
+
+@jit
+def commanded(t: float, y: NDArray[np.float64], core: Core, cmd: NDArray[np.float64]) -> None:
+    """The torques the controller commands at (t, y) into cmd (5,) [N m]: wheels 1-3,
+    tau_theta, tau_phi, before the actuator limits; what `rhs` applies (results read
+    them here). Needs a rigid gondola."""
+    force = core.work[:, :3]
+    assemble(t, link_view(y, core), core)
+    f_att = (force[0, 0], force[0, 1], force[0, 2])
+    fd, g = gondola_loads(t, y, core)
+    tc = wind_time(t, core.wwin)
+    o = core.node_off[0]
+    commanded_torques(tc, y, o, f_att, fd, g, core.gon_f, core.ctl_f, core.gw, cmd)
+
+
+@jit
+def gondola_accelerations(
+    t: float, y: NDArray[np.float64], core: Core, ydot: NDArray[np.float64]
+) -> tuple[Vec3, Vec3]:
+    """(acceleration of G+, of the camera mass centre) [m/s^2, N] at (t, y): what ideal
+    accelerometers there read, plus gravity. ydot (n_states,) is scratch for `rhs`."""
+    rhs(t, y, ydot, core)
+    o = core.node_off[0]
+    sys = core.gw[:GW_ROWS]
+    a_c = camera_acceleration(y, o, core.gon_f, sys, sys[GW_U])
+    return (ydot[o + 3], ydot[o + 4], ydot[o + 5]), a_c

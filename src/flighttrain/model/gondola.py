@@ -23,8 +23,9 @@ tests/model/test_gondola_kane.py checks this assembly against an independent
 sympy.physics.mechanics KanesMethod derivation.
 
 The state block of a rigid gondola (23 values, the layout's node block of the bottom
-body): position and velocity of G+ (N) as for any node, then the quaternion (scalar
-first, physics.quaternion), omega, wheel angles, wheel rates, theta, phi, their rates.
+body; model.layout RS_*): position and velocity of G+ (N) as for any node, then the
+quaternion (scalar first, physics.quaternion), omega, wheel angles, wheel rates, theta,
+phi, their rates. Its parameters are gon_f (model.layout GF_*), its scratch gw (GW_*).
 """
 
 import math
@@ -32,111 +33,53 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from flighttrain.model.layout import (
+    GF_ATTACH,
+    GF_CAM_INERTIA,
+    GF_CAM_MASS,
+    GF_CAM_OFFSET,
+    GF_HINGE,
+    GF_INERTIA,
+    GF_MASS,
+    GF_QUAT_GAIN,
+    GF_WHEEL_JA,
+    GF_WHEEL_JT,
+    GF_WHEEL_MASS,
+    GW_C,
+    GW_F,
+    GW_JC,
+    GW_M,
+    GW_R,
+    GW_RGC,
+    GW_U,
+    GW_V,
+    N_SPEEDS,
+    RS_OMEGA,
+    RS_PHI,
+    RS_PHI_RATE,
+    RS_POS,
+    RS_QUAT,
+    RS_THETA,
+    RS_THETA_RATE,
+    RS_VEL,
+    RS_WHEEL_ANGLE,
+    RS_WHEEL_RATE,
+)
 from flighttrain.physics import quaternion as quat
 from flighttrain.physics._jit import jit
-
-# offsets in the rigid state block (from the node offset of the gondola)
-RS_POS = 0
-RS_VEL = 3
-RS_QUAT = 6
-RS_OMEGA = 10
-RS_WHEEL_ANGLE = 13
-RS_WHEEL_RATE = 16
-RS_THETA = 19
-RS_PHI = 20
-RS_THETA_RATE = 21
-RS_PHI_RATE = 22
-STATE_SIZE = 23
-N_SPEEDS = 11
-#: state offsets of the 11 generalised speeds, in the order of u
-SPEED_STATES = np.array([3, 4, 5, 10, 11, 12, 16, 17, 18, 21, 22], dtype=np.int64)
-
-# gon_f columns (one flat parameter vector)
-GF_MASS = 0  #: gondola structure mass at G+, incl. the tether's lumped end half [kg]
-GF_WHEEL_MASS = 1  #: mass of each wheel [kg]
-GF_INERTIA = 2  #: J_G, 9 values row-major, G axes about G+ [kg m^2]
-GF_WHEEL_JA = 11  #: wheel axial inertia [kg m^2]
-GF_WHEEL_JT = 12  #: wheel transverse inertia about G+ [kg m^2]
-GF_ATTACH = 13  #: h1, G+ to the tether attachment H1, G axes [m]
-GF_HINGE = 16  #: h_C, G+ to the camera hinge, G axes [m]
-GF_CAM_MASS = 19  #: [kg]
-GF_CAM_INERTIA = 20  #: J_C, 9 values row-major, camera axes about its mass centre
-GF_CAM_OFFSET = 29  #: d_C, hinge to camera mass centre, camera axes [m]
-GF_DRAG_AREA = 32  #: C_D S of the gondola at G+ [m^2]
-GF_FRICTION_VISCOUS = 33  #: wheel bearing viscous friction [N m s/rad]
-GF_FRICTION_COULOMB = 34  #: wheel bearing Coulomb friction [N m]
-GF_FRICTION_SPEED = 35  #: Coulomb regularisation speed: tanh(Omega / this) [rad/s]
-GF_WHEEL_TORQUE_MAX = 36  #: motor torque limit [N m]
-GF_WHEEL_SPEED_MAX = 37  #: speed limit: no motor torque that spins a wheel faster [rad/s]
-GF_GIMBAL_TORQUE_MAX = 38  #: [N m]
-GF_QUAT_GAIN = 39  #: norm stabilisation k (1 - |q|^2) q in dq/dt [1/s]
-GF_COLS = 40
-
-#: rows of the scratch array `gw` (shape (GW_ROWS, 11)) used by `rigid_system`; the
-#: right-hand side appends GW_EXTRA rows (model.forces.rigid_gondola_rates)
-GW_M = 0  #: rows 0-10: mass matrix
-GW_F = 11  #: generalised external forces
-GW_C = 12  #: velocity-dependent (Coriolis, centrifugal, gyroscopic) terms
-GW_U = 13  #: du/dt
-GW_R = 14  #: rows 14-16, cols 0-2: R(q), G -> N
-GW_RGC = 17  #: rows 17-19: camera axes -> G
-GW_JC = 20  #: rows 20-22: camera inertia in G axes
-GW_V = 23  #: rows 23-25: scratch partial velocities (G components)
-GW_ROWS = 26
-GW_EXTRA = 16  #: 3 rows 3x3 scratch, commanded torques, generalised torques, 11 rows M
+from flighttrain.physics.vector import cross, dot, inertia_times, mat_t_vec, matvec, vec
 
 
 @jit
-def _cross(
-    a: tuple[float, float, float], b: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+def body_mass(gf: NDArray[np.float64]) -> float:
+    """Mass that moves with G+: the structure and the three wheels [kg]."""
+    return gf[GF_MASS] + 3.0 * gf[GF_WHEEL_MASS]
 
 
 @jit
-def _dot(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@jit
-def _matvec(
-    m: NDArray[np.float64], r0: int, v: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """m[r0:r0+3, 0:3] @ v."""
-    return (
-        m[r0, 0] * v[0] + m[r0, 1] * v[1] + m[r0, 2] * v[2],
-        m[r0 + 1, 0] * v[0] + m[r0 + 1, 1] * v[1] + m[r0 + 1, 2] * v[2],
-        m[r0 + 2, 0] * v[0] + m[r0 + 2, 1] * v[1] + m[r0 + 2, 2] * v[2],
-    )
-
-
-@jit
-def _mat_t_vec(
-    m: NDArray[np.float64], r0: int, v: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """m[r0:r0+3, 0:3].T @ v."""
-    return (
-        m[r0, 0] * v[0] + m[r0 + 1, 0] * v[1] + m[r0 + 2, 0] * v[2],
-        m[r0, 1] * v[0] + m[r0 + 1, 1] * v[1] + m[r0 + 2, 1] * v[2],
-        m[r0, 2] * v[0] + m[r0 + 1, 2] * v[1] + m[r0 + 2, 2] * v[2],
-    )
-
-
-@jit
-def _vec(gf: NDArray[np.float64], k: int) -> tuple[float, float, float]:
-    return gf[k], gf[k + 1], gf[k + 2]
-
-
-@jit
-def _inertia_times(
-    gf: NDArray[np.float64], k: int, v: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """(3x3 row-major inertia stored at gf[k:k+9]) @ v."""
-    return (
-        gf[k] * v[0] + gf[k + 1] * v[1] + gf[k + 2] * v[2],
-        gf[k + 3] * v[0] + gf[k + 4] * v[1] + gf[k + 5] * v[2],
-        gf[k + 6] * v[0] + gf[k + 7] * v[1] + gf[k + 8] * v[2],
-    )
+def total_mass(gf: NDArray[np.float64]) -> float:
+    """The gondola's whole mass: structure, wheels and camera [kg]."""
+    return gf[GF_MASS] + 3.0 * gf[GF_WHEEL_MASS] + gf[GF_CAM_MASS]
 
 
 @jit
@@ -177,8 +120,8 @@ def _add_body(
         vr = (gw[v, r], gw[v + 1, r], gw[v + 2, r])
         if vr[0] == 0.0 and vr[1] == 0.0 and vr[2] == 0.0:
             continue
-        gw[GW_C, r] += mass * _dot(vr, a_rem)
-        gw[GW_F, r] += _dot(vr, force)
+        gw[GW_C, r] += mass * dot(vr, a_rem)
+        gw[GW_F, r] += dot(vr, force)
         for s in range(N_SPEEDS):
             gw[GW_M + r, s] += mass * (
                 vr[0] * gw[v, s] + vr[1] * gw[v + 1, s] + vr[2] * gw[v + 2, s]
@@ -213,12 +156,12 @@ def _add_rotor(
         ra, wa = _w_column(cols, axes, a)
         if ra < 0:
             continue
-        gw[GW_C, ra] += _dot(wa, term)
-        ja = _matvec(inertia, 0, wa)
+        gw[GW_C, ra] += dot(wa, term)
+        ja = matvec(inertia, 0, wa)
         for b in range(5):
             rb, wb = _w_column(cols, axes, b)
             if rb >= 0:
-                gw[GW_M + rb, ra] += _dot(wb, ja)
+                gw[GW_M + rb, ra] += dot(wb, ja)
 
 
 @jit
@@ -242,12 +185,12 @@ def rigid_system(
     quat.to_dcm(q, gw[GW_R : GW_R + 3, 0:3])
     w = (y[o + RS_OMEGA], y[o + RS_OMEGA + 1], y[o + RS_OMEGA + 2])
     b3 = (0.0, 0.0, 1.0)
-    gravity_g = _mat_t_vec(gw, GW_R, (0.0, 0.0, -g))  # unit-mass weight in G axes
-    fa_g = _mat_t_vec(gw, GW_R, f_attach)
-    fc_g = _mat_t_vec(gw, GW_R, f_centre)
+    gravity_g = mat_t_vec(gw, GW_R, (0.0, 0.0, -g))  # unit-mass weight in G axes
+    fa_g = mat_t_vec(gw, GW_R, f_attach)
+    fc_g = mat_t_vec(gw, GW_R, f_centre)
 
     # gondola and wheels translate with G+ (paper Eq. 1, first line)
-    m_body = gf[GF_MASS] + 3.0 * gf[GF_WHEEL_MASS]
+    m_body = body_mass(gf)
     gw[GW_V : GW_V + 3, :] = 0.0
     for r in range(3):
         for s in range(3):
@@ -263,8 +206,8 @@ def rigid_system(
         ),
     )
     # the tether force at H1 also acts through the rotation: e_k^H1 = e_k^G+ + omega x h1
-    h1 = _vec(gf, GF_ATTACH)
-    moment = _cross(h1, fa_g)
+    h1 = vec(gf, GF_ATTACH)
+    moment = cross(h1, fa_g)
     for r in range(3):
         gw[GW_F, 3 + r] += moment[r]
 
@@ -272,8 +215,8 @@ def rigid_system(
     for r in range(3):
         for s in range(3):
             jtmp[r, s] = gf[GF_INERTIA + 3 * r + s]
-    jw = _inertia_times(gf, GF_INERTIA, w)
-    _add_rotor(gw, (3, 4, 5, -1, -1), (b3, b3), jtmp, _cross(w, jw))
+    jw = inertia_times(gf, GF_INERTIA, w)
+    _add_rotor(gw, (3, 4, 5, -1, -1), (b3, b3), jtmp, cross(w, jw))
 
     # wheels: omega_Wi = omega + Omega_i a_i, alpha_rem = Omega_i omega x a_i
     ja, jt = gf[GF_WHEEL_JA], gf[GF_WHEEL_JT]
@@ -285,9 +228,9 @@ def rigid_system(
         om = y[o + RS_WHEEL_RATE + i]
         ww = (w[0] + om * a[0], w[1] + om * a[1], w[2] + om * a[2])
         hw = (jtmp[0, 0] * ww[0], jtmp[1, 1] * ww[1], jtmp[2, 2] * ww[2])
-        arem = _cross(w, a)
+        arem = cross(w, a)
         arem = (om * arem[0], om * arem[1], om * arem[2])
-        gyro = _cross(ww, hw)
+        gyro = cross(ww, hw)
         term = (
             jtmp[0, 0] * arem[0] + gyro[0],
             jtmp[1, 1] * arem[1] + gyro[1],
@@ -325,11 +268,11 @@ def _add_camera(
             jtmp[r, s] = acc
     wrel = (pd * e_phi[0], pd * e_phi[1], td)
     wc = (w[0] + wrel[0], w[1] + wrel[1], w[2] + wrel[2])
-    arem_c = _cross(w, wrel)
+    arem_c = cross(w, wrel)
     arem_c = (arem_c[0] + pd * td * de_phi[0], arem_c[1] + pd * td * de_phi[1], arem_c[2])
-    jc_arem = _matvec(jtmp, 0, arem_c)
-    jc_wc = _matvec(jtmp, 0, wc)
-    gyro_c = _cross(wc, jc_wc)
+    jc_arem = matvec(jtmp, 0, arem_c)
+    jc_wc = matvec(jtmp, 0, wc)
+    gyro_c = cross(wc, jc_wc)
     term_c = (jc_arem[0] + gyro_c[0], jc_arem[1] + gyro_c[1], jc_arem[2] + gyro_c[2])
     _add_rotor(gw, (3, 4, 5, 9, 10), (b3, e_phi), jtmp, term_c)
 
@@ -364,23 +307,23 @@ def camera_point_terms(
     phi-dot, and the remainder of its acceleration), G axes; gw must hold R_GC."""
     td, pd = y[o + RS_THETA_RATE], y[o + RS_PHI_RATE]
     e_phi, de_phi = gimbal_axes(y[o + RS_THETA])
-    d_g = _matvec(gw, GW_RGC, _vec(gf, GF_CAM_OFFSET))
-    h_c = _vec(gf, GF_HINGE)
+    d_g = matvec(gw, GW_RGC, vec(gf, GF_CAM_OFFSET))
+    h_c = vec(gf, GF_HINGE)
     p = (h_c[0] + d_g[0], h_c[1] + d_g[1], h_c[2] + d_g[2])
     wrel = (pd * e_phi[0], pd * e_phi[1], td)
-    rd = _cross(wrel, d_g)  # rate of d_G seen in G
-    wv = _cross(w, p)
+    rd = cross(wrel, d_g)  # rate of d_G seen in G
+    wv = cross(w, p)
     wv = (wv[0] + rd[0], wv[1] + rd[1], wv[2] + rd[2])  # velocity of C rel. G+ (G axes)
-    t1 = _cross(w, wv)
-    t2 = _cross(w, rd)
-    t3 = _cross((pd * td * de_phi[0], pd * td * de_phi[1], 0.0), d_g)
-    t4 = _cross(wrel, rd)
+    t1 = cross(w, wv)
+    t2 = cross(w, rd)
+    t3 = cross((pd * td * de_phi[0], pd * td * de_phi[1], 0.0), d_g)
+    t4 = cross(wrel, rd)
     arem = (
         t1[0] + t2[0] + t3[0] + t4[0],
         t1[1] + t2[1] + t3[1] + t4[1],
         t1[2] + t2[2] + t3[2] + t4[2],
     )
-    return p, _cross((0.0, 0.0, 1.0), d_g), _cross(e_phi, d_g), arem
+    return p, cross((0.0, 0.0, 1.0), d_g), cross(e_phi, d_g), arem
 
 
 @jit
@@ -396,13 +339,13 @@ def camera_acceleration(
     w = (y[o + RS_OMEGA], y[o + RS_OMEGA + 1], y[o + RS_OMEGA + 2])
     p, col9, col10, arem = camera_point_terms(y, o, gf, gw, w)
     wd = (udot[3], udot[4], udot[5])
-    rot = _cross(wd, p)
+    rot = cross(wd, p)
     a_g = (
         rot[0] + col9[0] * udot[9] + col10[0] * udot[10] + arem[0],
         rot[1] + col9[1] * udot[9] + col10[1] * udot[10] + arem[1],
         rot[2] + col9[2] * udot[9] + col10[2] * udot[10] + arem[2],
     )
-    a_n = _matvec(gw, GW_R, a_g)
+    a_n = matvec(gw, GW_R, a_g)
     return udot[0] + a_n[0], udot[1] + a_n[1], udot[2] + a_n[2]
 
 
@@ -483,11 +426,11 @@ def attachment(
     """Position and velocity (N) of the tether attachment H1; r is (3, 3) scratch for R."""
     q = quat.normalized((y[o + 6], y[o + 7], y[o + 8], y[o + 9]))
     quat.to_dcm(q, r)
-    h1 = _vec(gf, GF_ATTACH)
+    h1 = vec(gf, GF_ATTACH)
     w = (y[o + RS_OMEGA], y[o + RS_OMEGA + 1], y[o + RS_OMEGA + 2])
-    wh = _cross(w, h1)
-    p = _matvec(r, 0, h1)
-    v = _matvec(r, 0, wh)
+    wh = cross(w, h1)
+    p = matvec(r, 0, h1)
+    v = matvec(r, 0, wh)
     return (
         y[o] + p[0],
         y[o + 1] + p[1],
@@ -496,15 +439,3 @@ def attachment(
         y[o + 4] + v[1],
         y[o + 5] + v[2],
     )
-
-
-# the user-facing parameter record and plain-call wrappers live beside this module;
-# re-exported so that `flighttrain.model.gondola` stays the one name to import
-from flighttrain.model.gondola_params import (  # noqa: E402
-    GondolaParams,
-    accelerations,
-    gondola_array,
-    mass_matrix,
-)
-
-__all__ = ["GondolaParams", "accelerations", "gondola_array", "mass_matrix"]

@@ -7,6 +7,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.scenario.schema import RigidGondola
 
 
@@ -35,20 +36,20 @@ class GondolaParams:
 
     def as_array(self) -> NDArray[np.float64]:
         """The gon_f vector (limits, friction and drag left at zero = off)."""
-        gf = np.zeros(gd.GF_COLS)
-        gf[gd.GF_MASS] = self.mass
-        gf[gd.GF_WHEEL_MASS] = self.wheel_mass
-        gf[gd.GF_INERTIA : gd.GF_INERTIA + 9] = np.asarray(self.inertia, dtype=float).reshape(9)
-        gf[gd.GF_WHEEL_JA] = self.wheel_axial_inertia
-        gf[gd.GF_WHEEL_JT] = self.wheel_transverse_inertia
-        gf[gd.GF_ATTACH : gd.GF_ATTACH + 3] = self.attach
-        gf[gd.GF_HINGE : gd.GF_HINGE + 3] = self.hinge
-        gf[gd.GF_CAM_MASS] = self.camera_mass
-        gf[gd.GF_CAM_INERTIA : gd.GF_CAM_INERTIA + 9] = np.asarray(
+        gf = np.zeros(lay.GF_COLS)
+        gf[lay.GF_MASS] = self.mass
+        gf[lay.GF_WHEEL_MASS] = self.wheel_mass
+        gf[lay.GF_INERTIA : lay.GF_INERTIA + 9] = np.asarray(self.inertia, dtype=float).reshape(9)
+        gf[lay.GF_WHEEL_JA] = self.wheel_axial_inertia
+        gf[lay.GF_WHEEL_JT] = self.wheel_transverse_inertia
+        gf[lay.GF_ATTACH : lay.GF_ATTACH + 3] = self.attach
+        gf[lay.GF_HINGE : lay.GF_HINGE + 3] = self.hinge
+        gf[lay.GF_CAM_MASS] = self.camera_mass
+        gf[lay.GF_CAM_INERTIA : lay.GF_CAM_INERTIA + 9] = np.asarray(
             self.camera_inertia, dtype=float
         ).reshape(9)
-        gf[gd.GF_CAM_OFFSET : gd.GF_CAM_OFFSET + 3] = self.camera_offset
-        gf[gd.GF_QUAT_GAIN] = 1.0
+        gf[lay.GF_CAM_OFFSET : lay.GF_CAM_OFFSET + 3] = self.camera_offset
+        gf[lay.GF_QUAT_GAIN] = 1.0
         return gf
 
 
@@ -70,13 +71,13 @@ def gondola_array(body: RigidGondola, extra_mass: float = 0.0) -> NDArray[np.flo
         camera_offset=cam.offset,
     )
     gf = p.as_array()
-    gf[gd.GF_DRAG_AREA] = body.drag_area
-    gf[gd.GF_FRICTION_VISCOUS] = w.viscous_friction
-    gf[gd.GF_FRICTION_COULOMB] = w.coulomb_friction
-    gf[gd.GF_FRICTION_SPEED] = w.coulomb_speed
-    gf[gd.GF_WHEEL_TORQUE_MAX] = w.torque_limit
-    gf[gd.GF_WHEEL_SPEED_MAX] = w.speed_limit
-    gf[gd.GF_GIMBAL_TORQUE_MAX] = cam.torque_limit
+    gf[lay.GF_DRAG_AREA] = body.drag_area
+    gf[lay.GF_FRICTION_VISCOUS] = w.viscous_friction
+    gf[lay.GF_FRICTION_COULOMB] = w.coulomb_friction
+    gf[lay.GF_FRICTION_SPEED] = w.coulomb_speed
+    gf[lay.GF_WHEEL_TORQUE_MAX] = w.torque_limit
+    gf[lay.GF_WHEEL_SPEED_MAX] = w.speed_limit
+    gf[lay.GF_GIMBAL_TORQUE_MAX] = cam.torque_limit
     return gf
 
 
@@ -91,24 +92,24 @@ def accelerations(
 ) -> NDArray[np.float64]:
     """d(state)/dt (23,) of a free rigid gondola under the given loads (see module doc)."""
     gf = p.as_array()
-    gf[gd.GF_QUAT_GAIN] = 0.0
+    gf[lay.GF_QUAT_GAIN] = 0.0
     y = np.asarray(x, dtype=float).copy()
-    gw = np.zeros((gd.GW_ROWS, gd.N_SPEEDS))
+    gw = np.zeros((lay.GW_ROWS, lay.N_SPEEDS))
     fa = np.asarray(f_attach, dtype=float)
     fc = np.asarray(f_centre, dtype=float)
     gd.rigid_system(y, 0, gf, (fa[0], fa[1], fa[2]), (fc[0], fc[1], fc[2]), g, gw, np.zeros((3, 3)))
-    tau = np.zeros(gd.N_SPEEDS)
+    tau = np.zeros(lay.N_SPEEDS)
     tau[6:9] = wheel_torque
     tau[9:11] = gimbal_torque
-    out = np.zeros(gd.STATE_SIZE)
-    gd.solve_speeds(gw, tau, np.zeros((gd.N_SPEEDS, gd.N_SPEEDS)))
+    out = np.zeros(lay.RS_SIZE)
+    gd.solve_speeds(gw, tau, np.zeros((lay.N_SPEEDS, lay.N_SPEEDS)))
     gd.write_rates(y, 0, gf, gw, out)
     return out
 
 
 def mass_matrix(p: GondolaParams, x: ArrayLike) -> NDArray[np.float64]:
     """The 11 x 11 mass matrix M (paper Eq. 2) at state x."""
-    gw = np.zeros((gd.GW_ROWS, gd.N_SPEEDS))
+    gw = np.zeros((lay.GW_ROWS, lay.N_SPEEDS))
     y = np.asarray(x, dtype=float).copy()
     gd.rigid_system(y, 0, p.as_array(), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, gw, np.zeros((3, 3)))
-    return gw[gd.GW_M : gd.GW_M + gd.N_SPEEDS].copy()
+    return gw[lay.GW_M : lay.GW_M + lay.N_SPEEDS].copy()

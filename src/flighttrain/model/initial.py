@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 from scipy.optimize import brentq
 
 from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.model import parachute as chute
 from flighttrain.model.build import Model
 from flighttrain.model.forces import assemble
@@ -24,6 +25,8 @@ from flighttrain.model.layout import (
     LI_UPPER,
     LINK_TETHER,
     N_FIXED,
+    WK_MASS,
+    Core,
 )
 from flighttrain.model.lookup import atmosphere, table_range
 from flighttrain.model.wind_field import wind
@@ -55,7 +58,7 @@ def _straight(
         pos = (
             pos
             + quat.dcm(y[offsets[0] + 6 : offsets[0] + 10])
-            @ model.gon_f[gd.GF_ATTACH : gd.GF_ATTACH + 3]
+            @ model.gon_f[lay.GF_ATTACH : lay.GF_ATTACH + 3]
         )
     # links are stored bottom to top, each from node k to node k + 1 of the chain
     for j in range(len(model.link_i)):
@@ -80,10 +83,10 @@ def _parachute_block(
     confluence point where the layout put the top node; not rotating."""
     o = int(model.layout.node_offset[-1])
     q = quat.from_axis_angle(np.array([0.0, 1.0, 0.0]), tilt)
-    conf = model.par_f[chute.PF_CONF : chute.PF_CONF + 3]
+    conf = model.par_f[lay.PF_CONF : lay.PF_CONF + 3]
     y[o : o + 3] = y[o : o + 3] - quat.dcm(q) @ conf
-    y[o + chute.PS_QUAT : o + chute.PS_QUAT + 4] = q
-    y[o + chute.PS_OMEGA : o + chute.PS_OMEGA + 3] = 0.0
+    y[o + lay.PS_QUAT : o + lay.PS_QUAT + 4] = q
+    y[o + lay.PS_OMEGA : o + lay.PS_OMEGA + 3] = 0.0
     assert np.allclose(up, quat.dcm(q) @ [0.0, 0.0, 1.0])
 
 
@@ -98,11 +101,11 @@ def _parachute_vertical_force(model: Model, y: NDArray[np.float64]) -> float:
     u = wind(model.wind, 0.0, y[o + 2])
     v_rel = y[o + 3 : o + 6] - np.array(u)
     vz = y[o + 5]
-    radius = pf[chute.PF_RADIUS]
-    a_t = pf[chute.PF_KA] * rho * 4.0 / 3.0 * math.pi * radius**3
+    radius = pf[lay.PF_RADIUS]
+    a_t = pf[lay.PF_KA] * rho * 4.0 / 3.0 * math.pi * radius**3
     # as the point-mass parachute's: along the relative flow, C_T(0) taken for it
     drag = -0.5 * rho * float(np.linalg.norm(v_rel)) * v_rel[2] * c_t * math.pi * radius**2
-    return float(-pf[chute.PF_MASS] * g + drag - a_t * dlnr * vz * v_rel[2])
+    return float(-pf[lay.PF_MASS] * g + drag - a_t * dlnr * vz * v_rel[2])
 
 
 def _static_stretch(model: Model, j: int, tension: NDArray[np.float64] | None) -> float:
@@ -164,20 +167,26 @@ def _rigid_block(model: Model, y: NDArray[np.float64]) -> None:
         else np.array(init.attitude)
     )
     theta = phi = 0.0
-    m_body = gf[gd.GF_MASS] + 3.0 * gf[gd.GF_WHEEL_MASS]
-    m_cam = gf[gd.GF_CAM_MASS]
-    h1 = gf[gd.GF_ATTACH : gd.GF_ATTACH + 3]
+    m_body = gd.body_mass(gf)
+    m_cam = gf[lay.GF_CAM_MASS]
+    h1 = gf[lay.GF_ATTACH : lay.GF_ATTACH + 3]
     rgc = np.zeros((3, 3))
     for _ in range(4 if init.attitude == "equilibrium" else 2):
         r = quat.dcm(q)
         gd.camera_dcm(theta, phi, rgc, 0)
-        cam = gf[gd.GF_HINGE : gd.GF_HINGE + 3] + rgc @ gf[gd.GF_CAM_OFFSET : gd.GF_CAM_OFFSET + 3]
+        cam = (
+            gf[lay.GF_HINGE : lay.GF_HINGE + 3]
+            + rgc @ gf[lay.GF_CAM_OFFSET : lay.GF_CAM_OFFSET + 3]
+        )
         if init.gimbal_deg == "command":
             theta, phi = _gimbal_for(r, _boresight(model, y[o : o + 3] + r @ cam))
         else:
             theta, phi = (math.radians(a) for a in init.gimbal_deg)
         gd.camera_dcm(theta, phi, rgc, 0)
-        cam = gf[gd.GF_HINGE : gd.GF_HINGE + 3] + rgc @ gf[gd.GF_CAM_OFFSET : gd.GF_CAM_OFFSET + 3]
+        cam = (
+            gf[lay.GF_HINGE : lay.GF_HINGE + 3]
+            + rgc @ gf[lay.GF_CAM_OFFSET : lay.GF_CAM_OFFSET + 3]
+        )
         centre = m_cam * cam / (m_body + m_cam)
         if init.attitude != "equilibrium":
             break
@@ -192,10 +201,10 @@ def _rigid_block(model: Model, y: NDArray[np.float64]) -> None:
         s = np.linalg.norm(axis)
         ang = math.atan2(s, u[2])
         q = quat.from_axis_angle(axis, ang) if s > 1e-15 else np.array([1.0, 0.0, 0.0, 0.0])
-    y[o + gd.RS_QUAT : o + gd.RS_QUAT + 4] = q
-    y[o + gd.RS_WHEEL_RATE : o + gd.RS_WHEEL_RATE + 3] = init.wheel_speed
-    y[o + gd.RS_THETA] = theta
-    y[o + gd.RS_PHI] = phi
+    y[o + lay.RS_QUAT : o + lay.RS_QUAT + 4] = q
+    y[o + lay.RS_WHEEL_RATE : o + lay.RS_WHEEL_RATE + 3] = init.wheel_speed
+    y[o + lay.RS_THETA] = theta
+    y[o + lay.RS_PHI] = phi
 
 
 def external_forces(
@@ -207,15 +216,18 @@ def external_forces(
     """(force (n_nodes, 3) [N], inertial mass (n_nodes,) [kg]) at state y and time t with
     every link removed: weights, buoyancy, drag and added mass of the point nodes
     (`forces.assemble`), with the balloon table `bal_f` (default: the model's)."""
+    link_f = model.link_f.copy()
+    link_f[:, L_ACTIVE] = 0.0  # no links: external forces only
+    return _assembled(model, model.core(link_f=link_f, bal_f=bal_f), y, t)
+
+
+def _assembled(
+    model: Model, core: Core, y: NDArray[np.float64], t: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(force (n_nodes, 3) [N], inertial mass (n_nodes,) [kg]) of `forces.assemble`."""
+    assemble(t, y, core)
     n = model.n_nodes
-    force = np.zeros((n, 3))
-    mass = np.zeros(n)
-    phase_rate = np.zeros(len(model.bal_i))
-    nf, no, li, lf, bi, bf, infl, atm, wnd, _, _, ww = model.args(bal_f=bal_f)[:12]
-    lf = lf.copy()
-    lf[:, L_ACTIVE] = 0.0  # no links: external forces only
-    assemble(t, y, nf, no, li, lf, bi, bf, infl, atm, wnd, ww, force, mass, phase_rate)
-    return force, mass
+    return core.work[:n, :3].copy(), core.work[:n, WK_MASS].copy()
 
 
 def static_forces(
@@ -230,12 +242,12 @@ def static_forces(
     fz = external_forces(model, y, t, bal_f)[0][:, 2].copy()
     if model.rigid:
         gf = model.gon_f
-        m = gf[gd.GF_MASS] + 3.0 * gf[gd.GF_WHEEL_MASS] + gf[gd.GF_CAM_MASS]
+        m = gd.total_mass(gf)
         g = atmosphere(model.atm, y[model.layout.node_offset[0] + 2])[6]
         fz[0] = -m * g
     if model.rigid_top:
         g = atmosphere(model.atm, y[model.layout.node_offset[-1] + 2])[6]
-        fz[-1] = -model.par_f[chute.PF_MASS] * g
+        fz[-1] = -model.par_f[lay.PF_MASS] * g
     return fz
 
 
@@ -358,12 +370,7 @@ def float_state(model: Model) -> tuple[NDArray[np.float64], float]:
 def net_vertical_force(model: Model, descent_speed: float) -> float:
     """Sum of external vertical forces [N] on the train moving straight down at a speed [m/s]."""
     y = _straight(model, np.array([0.0, 0.0, -descent_speed]))
-    n = model.n_nodes
-    force = np.zeros((n, 3))
-    mass = np.zeros(n)
-    phase_rate = np.zeros(len(model.bal_i))
-    nf, no, li, lf, bi, bf, infl, atm, wnd, _, _, ww = model.args()[:12]
-    assemble(0.0, y, nf, no, li, lf, bi, bf, infl, atm, wnd, ww, force, mass, phase_rate)
+    force = _assembled(model, model.core(), y, 0.0)[0]
     total = float(force[:, 2].sum())
     if model.rigid_top:
         total += _parachute_vertical_force(model, y)

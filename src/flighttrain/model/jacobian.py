@@ -1,22 +1,23 @@
-"""Analytic Jacobian d(dy/dt)/dy of the right-hand side in `model.forces`.
+"""Analytic Jacobian d(dy/dt)/dy of the right-hand side in `model.forces`, written
+straight into band storage (model.band), where the solver's band linear solver reads it.
 
 Exact for the tether tension (the stiff part) and for quadratic drag in velocity; the
 slow dependences (density on altitude, added-mass rate, tether cross-flow drag, the
 shedding force, the balloon's d(mdot)/dv_z) are left out. The integrator uses the
 Jacobian only inside its Newton iteration, so leaving them out can cost iterations or a
-step retry, never accuracy;
-tests/model/test_jacobian.py checks the tether blocks against finite differences.
+step retry, never accuracy; tests/model/test_jacobian.py checks the blocks against
+finite differences.
 """
 
 import math
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from flighttrain.model import band as bd
 from flighttrain.model.balloon_state import balloon_properties
-from flighttrain.model.forces import attachment_copy, link_force, link_geometry, rhs, wind_time
-from flighttrain.model.gondola import GW_ROWS
+from flighttrain.model.band import Band
+from flighttrain.model.forces import link_force, link_geometry, link_view, rhs, wind_time
 from flighttrain.model.layout import (
     B_CD,
     BI_NODE,
@@ -27,6 +28,8 @@ from flighttrain.model.layout import (
     N_CDS,
     N_FIXED,
     N_MASS,
+    WK_MASS,
+    Core,
 )
 from flighttrain.model.lookup import atmosphere
 from flighttrain.model.wind_field import wind
@@ -34,9 +37,7 @@ from flighttrain.physics._jit import jit
 
 
 @jit
-def _drag_block(
-    jac: NDArray[np.float64], o: int, k: float, vx: float, vy: float, vz: float
-) -> None:
+def _drag_block(jac: Band, o: int, k: float, vx: float, vy: float, vz: float) -> None:
     """Add d(-k |v| v)/dv = -k (|v| I + v v^T / |v|) to the velocity rows/cols at o+3."""
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
     if speed == 0.0:
@@ -47,70 +48,53 @@ def _drag_block(
             d = v[r] * v[c] / speed
             if r == c:
                 d += speed
-            jac[o + 3 + r, o + 3 + c] -= k * d
+            bd.add(jac, o + 3 + r, o + 3 + c, -k * d)
 
 
-def jacobian(t: float, y: NDArray[np.float64], jac: NDArray[np.float64], *args: Any) -> None:
-    """Fill the dense (n, n) array jac (only the band is read by a band solver): zero it,
-    then `jacobian_add` with the model arguments `args` (`Model.args`)."""
-    jac[:, :] = 0.0
-    jacobian_add(t, y, jac, *args)
+def dense_jacobian(
+    t: float, y: NDArray[np.float64], core: Core, bandwidth: tuple[int, int]
+) -> NDArray[np.float64]:
+    """The Jacobian as a dense (n, n) array (tests, analysis): `jacobian_add` into a band
+    of the given (lower, upper) bandwidth, unpacked."""
+    jac = bd.empty(len(y), *bandwidth)
+    jacobian_add(t, y, jac, core)
+    return bd.to_dense(jac)
 
 
 @jit
-def jacobian_add(
-    t: float,
-    y: NDArray[np.float64],
-    jac: NDArray[np.float64],
-    node_f: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    bal_i: NDArray[np.int64],
-    bal_f: NDArray[np.float64],
-    infl: NDArray[np.float64],
-    atm: NDArray[np.float64],
-    wind_tab: NDArray[np.float64],
-    gon_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    wwin: NDArray[np.float64],
-    work: NDArray[np.float64],
-    ya: NDArray[np.float64],
-    gw: NDArray[np.float64],
-    par_f: NDArray[np.float64],
-) -> None:
-    """Add the Jacobian into jac, which must be all zero on entry. Every entry it writes
-    outside the band is an exact zero (tests/sim/test_callbacks.py), so the band
-    solver's callback (sim/callbacks.py) zeroes only the band between calls, not n^2.
+def jacobian_add(t: float, y: NDArray[np.float64], jac: Band, core: Core) -> None:
+    """Add the Jacobian at (t, y) into the band matrix jac, which must be all zero on
+    entry and wide enough for the train (sim.driver.bandwidth).
 
     With a rigid gondola (node 0) the columns of its 23 states and of node 1's block are
     forward differences of `rhs` (the rigid block is small and dense; its exact Jacobian
     would repeat the Kane assembly differentiated); so are, with a rigid parachute (the
     top node), the columns of its 13 states and of the node below; every other column is
-    analytic.
+    analytic. Only the band of a difference column is stored: the entries outside it are
+    exact zeros (tests/sim/test_callbacks.py).
     """
+    node_f, node_off, bal_i = core.node_f, core.node_off, core.bal_i
     n_nodes = node_f.shape[0]
-    inv_mass = work[:n_nodes, 3]
-    rigid = gon_f.shape[0] > 0
-    rigid_top = par_f.shape[0] > 0
+    inv_mass = core.work[:n_nodes, WK_MASS]
+    rigid = core.gon_f.shape[0] > 0
+    rigid_top = core.par_f.shape[0] > 0
     y_in = y
     if rigid or rigid_top:
-        attachment_copy(y, ya, node_off, gon_f, par_f, gw[GW_ROWS : GW_ROWS + 3, :3])
-        y = ya.copy()
-    tw = wind_time(t, wwin)
+        y = link_view(y_in, core).copy()
+    tw = wind_time(t, core.wwin)
     for i in range(n_nodes):
         o = node_off[i]
-        _, _, rho, _, _, _, _ = atmosphere(atm, y[o + 2])
+        _, _, rho, _, _, _, _ = atmosphere(core.atm, y[o + 2])
         inv_mass[i] = node_f[i, N_MASS] + rho * node_f[i, N_ADDVOL]
     for b in range(bal_i.shape[0]):
         i = bal_i[b, BI_NODE]
         o = node_off[i]
         radius, _, _, m_in, _, _, _, rho, _, _ = balloon_properties(
-            t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
+            t, y[o + 2], y[o + 5], bal_i[b], core.bal_f[b], core.infl, core.atm
         )
         inv_mass[i] += m_in
-        ux, uy, uz = wind(wind_tab, tw, y[o + 2])
-        k = 0.5 * rho * bal_f[b, B_CD] * math.pi * radius * radius / inv_mass[i]
+        ux, uy, uz = wind(core.wind, tw, y[o + 2])
+        k = 0.5 * rho * core.bal_f[b, B_CD] * math.pi * radius * radius / inv_mass[i]
         _drag_block(jac, o, k, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz)
     for i in range(n_nodes):
         o = node_off[i]
@@ -118,78 +102,46 @@ def jacobian_add(
         fixed = fixed or (rigid_top and i == n_nodes - 1)
         inv_mass[i] = 0.0 if fixed else 1.0 / inv_mass[i]
         for k in range(3):
-            jac[o + k, o + 3 + k] = 1.0
+            bd.put(jac, o + k, o + 3 + k, 1.0)
         if node_f[i, N_CDS] > 0.0 and inv_mass[i] > 0.0:
-            _, _, rho, _, _, _, _ = atmosphere(atm, y[o + 2])
-            ux, uy, uz = wind(wind_tab, tw, y[o + 2])
+            _, _, rho, _, _, _, _ = atmosphere(core.atm, y[o + 2])
+            ux, uy, uz = wind(core.wind, tw, y[o + 2])
             kd = 0.5 * rho * node_f[i, N_CDS] * inv_mass[i]
             _drag_block(jac, o, kd, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz)
-    _tether_blocks(y, jac, node_off, link_i, link_f, inv_mass)
+    _tether_blocks(y, jac, core, inv_mass)
     if rigid:
         ncol = node_off[2] if n_nodes > 2 else y_in.shape[0]
-        _rigid_columns(
-            t, y_in, jac, 0, ncol, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm,
-            wind_tab, gon_f, ctl_f, wwin, work, ya, gw, par_f,
-        )  # fmt: skip
+        _rigid_columns(t, y_in, jac, 0, ncol, core)
     if rigid_top:
-        c0 = node_off[n_nodes - 2]
-        _rigid_columns(
-            t, y_in, jac, c0, y_in.shape[0], node_f, node_off, link_i, link_f, bal_i, bal_f,
-            infl, atm, wind_tab, gon_f, ctl_f, wwin, work, ya, gw, par_f,
-        )  # fmt: skip
+        _rigid_columns(t, y_in, jac, node_off[n_nodes - 2], y_in.shape[0], core)
 
 
 @jit
 def _rigid_columns(
-    t: float,
-    y: NDArray[np.float64],
-    jac: NDArray[np.float64],
-    c0: int,
-    c1: int,
-    node_f: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    bal_i: NDArray[np.int64],
-    bal_f: NDArray[np.float64],
-    infl: NDArray[np.float64],
-    atm: NDArray[np.float64],
-    wind_tab: NDArray[np.float64],
-    gon_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    wwin: NDArray[np.float64],
-    work: NDArray[np.float64],
-    ya: NDArray[np.float64],
-    gw: NDArray[np.float64],
-    par_f: NDArray[np.float64],
+    t: float, y: NDArray[np.float64], jac: Band, c0: int, c1: int, core: Core
 ) -> None:
-    """Overwrite columns c0..c1-1 of jac with forward differences of rhs."""
+    """Overwrite columns c0..c1-1 of jac (their band) with forward differences of rhs."""
     n = y.shape[0]
     f0 = np.empty(n)
     f1 = np.empty(n)
     yp = y.copy()
-    rhs(t, y, f0, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm, wind_tab,
-        gon_f, ctl_f, wwin, work, ya, gw, par_f)  # fmt: skip
+    rhs(t, y, f0, core)
     for k in range(c0, c1):
         h = 1.5e-8 * max(1.0, abs(y[k]))
         yp[k] = y[k] + h
-        rhs(t, yp, f1, node_f, node_off, link_i, link_f, bal_i, bal_f, infl, atm, wind_tab,
-            gon_f, ctl_f, wwin, work, ya, gw, par_f)  # fmt: skip
+        rhs(t, yp, f1, core)
         yp[k] = y[k]
-        for r in range(n):
-            jac[r, k] = (f1[r] - f0[r]) / h
+        lo, hi = bd.rows(jac, k)
+        for r in range(lo, hi):
+            bd.put(jac, r, k, (f1[r] - f0[r]) / h)
 
 
 @jit
 def _tether_blocks(
-    y: NDArray[np.float64],
-    jac: NDArray[np.float64],
-    node_off: NDArray[np.int64],
-    link_i: NDArray[np.int64],
-    link_f: NDArray[np.float64],
-    inv_mass: NDArray[np.float64],
+    y: NDArray[np.float64], jac: Band, core: Core, inv_mass: NDArray[np.float64]
 ) -> None:
     """Add the exact derivatives of the unilateral tether tensions."""
+    node_off, link_i, link_f = core.node_off, core.link_i, core.link_f
     for j in range(link_i.shape[0]):
         if link_f[j, L_ACTIVE] == 0.0:
             continue
@@ -212,11 +164,11 @@ def _tether_blocks(
                 kx = e[r] * grad_t + ten * ((1.0 if r == s else 0.0) - e[r] * e[s]) / length
                 kv = k_rate * e[r] * e[s]
                 # rows: lower node gets +F, upper node -F; columns: d = x_hi - x_lo
-                jac[a + 3 + r, c + s] += kx * inv_mass[lo]
-                jac[a + 3 + r, a + s] -= kx * inv_mass[lo]
-                jac[a + 3 + r, c + 3 + s] += kv * inv_mass[lo]
-                jac[a + 3 + r, a + 3 + s] -= kv * inv_mass[lo]
-                jac[c + 3 + r, c + s] -= kx * inv_mass[hi]
-                jac[c + 3 + r, a + s] += kx * inv_mass[hi]
-                jac[c + 3 + r, c + 3 + s] -= kv * inv_mass[hi]
-                jac[c + 3 + r, a + 3 + s] += kv * inv_mass[hi]
+                bd.add(jac, a + 3 + r, c + s, kx * inv_mass[lo])
+                bd.add(jac, a + 3 + r, a + s, -kx * inv_mass[lo])
+                bd.add(jac, a + 3 + r, c + 3 + s, kv * inv_mass[lo])
+                bd.add(jac, a + 3 + r, a + 3 + s, -kv * inv_mass[lo])
+                bd.add(jac, c + 3 + r, c + s, -kx * inv_mass[hi])
+                bd.add(jac, c + 3 + r, a + s, kx * inv_mass[hi])
+                bd.add(jac, c + 3 + r, c + 3 + s, -kv * inv_mass[hi])
+                bd.add(jac, c + 3 + r, a + 3 + s, kv * inv_mass[hi])

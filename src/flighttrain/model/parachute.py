@@ -28,8 +28,8 @@ the point-mass parachute and the balloon in model.forces. The atmosphere and the
 read once, at the mass centre's altitude. With A diagonal and centred at the mass centre
 the rotational equations do not involve the translational acceleration.
 
-Parameters: one flat vector par_f, the named columns PF_* (PF_COLS of them), then the
-coefficient table, PF_NTAB rows of (alpha [rad], C_T, C_N, C_m) from par_f[PF_COLS]
+Parameters: one flat vector par_f, the named columns PF_* (PF_COLS of them; model.layout),
+then the coefficient table, PF_NTAB rows of (alpha [rad], C_T, C_N, C_m) from par_f[PF_COLS]
 (physics.parachute_aero.T_*). Built by `parachute_array`.
 """
 
@@ -38,7 +38,25 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model.gondola import _cross, _vec  # the model's 3-vector helpers
+from flighttrain.model.layout import (
+    PF_CMQ,
+    PF_COLS,
+    PF_CONF,
+    PF_JAX,
+    PF_JT,
+    PF_KA,
+    PF_KJ,
+    PF_KN,
+    PF_MASS,
+    PF_NTAB,
+    PF_QUAT_GAIN,
+    PF_RADIUS,
+    PF_REF,
+    PS_OMEGA,
+    PS_POS,
+    PS_QUAT,
+    PS_VEL,
+)
 from flighttrain.model.lookup import atmosphere
 from flighttrain.model.wind_field import wind
 from flighttrain.physics import quaternion as quat
@@ -50,29 +68,8 @@ from flighttrain.physics.parachute_aero import (
     pack_table,
     table_coefficients,
 )
+from flighttrain.physics.vector import cross, vec
 from flighttrain.scenario.rigid_parachute import RigidParachute
-
-# offsets in the state block
-PS_POS = 0
-PS_VEL = 3
-PS_QUAT = 6
-PS_OMEGA = 10
-STATE_SIZE = 13
-
-# par_f columns
-PF_MASS = 0  #: canopy and lines, incl. any lumped riser end mass [kg]
-PF_JT = 1  #: transverse inertia about the mass centre (p1, p2) [kg m^2]
-PF_JAX = 2  #: axial inertia (p3) [kg m^2]
-PF_RADIUS = 3  #: nominal radius R: S = pi R^2, D = 2 R [m]
-PF_KA = 4  #: axial added-mass coefficient: a_t = k_a rho (4/3) pi R^3
-PF_KN = 5  #: normal added-mass coefficient: a_n = k_n rho (4/3) pi R^3
-PF_KJ = 6  #: added transverse inertia: j_a = k_J rho (4/3) pi R^5
-PF_REF = 7  #: c, mass centre to the aerodynamic reference point, P axes [m] (3 values)
-PF_CONF = 10  #: h_c, mass centre to the confluence point, P axes [m] (3 values)
-PF_CMQ = 13  #: pitch damping C_mq on w D / (2 V)
-PF_QUAT_GAIN = 14  #: norm stabilisation k (1 - |q|^2) q in dq/dt [1/s]
-PF_NTAB = 15  #: number of coefficient rows stored from PF_COLS
-PF_COLS = 16
 
 #: spacing of the default model's table [deg]: linear interpolation of sin(alpha) on it
 #: errs by at most (1 deg)^2 / 8 = 4e-5 of the amplitude
@@ -142,7 +139,7 @@ def _reference_velocity(
     vr: tuple[float, float, float], w: tuple[float, float, float], pf: NDArray[np.float64]
 ) -> tuple[float, float, float]:
     """The aerodynamic reference point's velocity relative to the air, v_r + w x c (P)."""
-    wc = _cross(w, _vec(pf, PF_REF))
+    wc = cross(w, vec(pf, PF_REF))
     return vr[0] + wc[0], vr[1] + wc[1], vr[2] + wc[2]
 
 
@@ -152,9 +149,9 @@ def attachment(
 ) -> tuple[float, float, float, float, float, float]:
     """Position [m] and velocity [m/s] (N) of the confluence point, where the riser hangs."""
     q = _attitude(y, o)
-    h = _vec(pf, PF_CONF)
+    h = vec(pf, PF_CONF)
     p = _to_n(q, h)
-    v = _to_n(q, _cross(_omega(y, o), h))
+    v = _to_n(q, cross(_omega(y, o), h))
     return (
         y[o] + p[0],
         y[o + 1] + p[1],
@@ -213,7 +210,7 @@ def rates(
 
     radius = pf[PF_RADIUS]
     mass = pf[PF_MASS]
-    c = _vec(pf, PF_REF)
+    c = vec(pf, PF_REF)
     fx, fy, fz, mx, my, mz = canopy_loads(
         rho,
         _reference_velocity(vr, w, pf),
@@ -227,8 +224,8 @@ def rates(
     )
     fa = _to_p(q, (f_attach_x, f_attach_y, f_attach_z))
     grav = _to_p(q, (0.0, 0.0, -mass * g))
-    m_aero = _cross(c, (fx, fy, fz))
-    m_attach = _cross(_vec(pf, PF_CONF), fa)
+    m_aero = cross(c, (fx, fy, fz))
+    m_attach = cross(vec(pf, PF_CONF), fa)
 
     # added mass and inertia: P_f = A v_r, H_f = J_a w (Lamb sec. 124-126)
     vol = 4.0 / 3.0 * math.pi * radius * radius * radius
@@ -237,8 +234,8 @@ def rates(
     j_a = pf[PF_KJ] * rho * vol * radius * radius
     dlnr_dt = dlnr * y[o + 5]  # dA/dt = A dln(rho)/dt along the body's own path
     p_f = (a_n * vr[0], a_n * vr[1], a_t * vr[2])
-    w_vr = _cross(w, vr)
-    w_pf = _cross(w, p_f)
+    w_vr = cross(w, vr)
+    w_pf = cross(w, p_f)
     force = (
         fx + fa[0] + grav[0] - dlnr_dt * p_f[0] + a_n * w_vr[0] - w_pf[0],
         fy + fa[1] + grav[1] - dlnr_dt * p_f[1] + a_n * w_vr[1] - w_pf[1],
@@ -247,8 +244,8 @@ def rates(
     acc = _to_n(q, (force[0] / (mass + a_n), force[1] / (mass + a_n), force[2] / (mass + a_t)))
 
     inertia = (pf[PF_JT] + j_a, pf[PF_JT] + j_a, pf[PF_JAX])
-    gyro = _cross(w, (inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]))
-    munk = _cross(vr, p_f)
+    gyro = cross(w, (inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]))
+    munk = cross(vr, p_f)
     moment = (
         mx + m_aero[0] + m_attach[0] - gyro[0] - dlnr_dt * j_a * w[0] - munk[0],
         my + m_aero[1] + m_attach[1] - gyro[1] - dlnr_dt * j_a * w[1] - munk[1],

@@ -1,6 +1,7 @@
 """The wind every aerodynamic force reads, W(t, z) (MODEL.md sec. 5), compiled.
 
-One flat array `wind_tab` packs three parts (built by `model.build.wind_table`):
+One flat array `wind_tab` packs three parts (built by `model.wind_setup.wind_table`;
+its header columns W_* are named in model.layout):
 
     [n_time, n_gust, n_profile,
      n_time rows (t, U_x, U_y, U_z)       piecewise linear in t: rectangular gusts,
@@ -19,15 +20,16 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from flighttrain.model.layout import (
+    W_GUST_COLS,
+    W_HEADER,
+    W_NG,
+    W_NP,
+    W_NT,
+    W_PROFILE_COLS,
+    W_TIME_COLS,
+)
 from flighttrain.physics._jit import jit
-
-W_NT = 0
-W_NG = 1
-W_NP = 2
-W_HEADER = 3
-TIME_COLS = 4
-GUST_COLS = 6
-PROFILE_COLS = 3
 
 
 def pack(
@@ -36,9 +38,9 @@ def pack(
     profile_rows: NDArray[np.float64],
 ) -> NDArray[np.float64]:
     """The flat wind table from its three parts (each may have zero rows)."""
-    t = np.asarray(time_rows, dtype=float).reshape(-1, TIME_COLS)
-    g = np.asarray(gust_rows, dtype=float).reshape(-1, GUST_COLS)
-    p = np.asarray(profile_rows, dtype=float).reshape(-1, PROFILE_COLS)
+    t = np.asarray(time_rows, dtype=float).reshape(-1, W_TIME_COLS)
+    g = np.asarray(gust_rows, dtype=float).reshape(-1, W_GUST_COLS)
+    p = np.asarray(profile_rows, dtype=float).reshape(-1, W_PROFILE_COLS)
     head = np.array([len(t), len(g), len(p)], dtype=float)
     return np.concatenate([head, t.ravel(), g.ravel(), p.ravel()])
 
@@ -51,18 +53,18 @@ def _time_part(wt: NDArray[np.float64], n: int, t: float) -> tuple[float, float,
     b = W_HEADER
     if n == 1 or t <= wt[b]:
         return wt[b + 1], wt[b + 2], wt[b + 3]
-    last = b + TIME_COLS * (n - 1)
+    last = b + W_TIME_COLS * (n - 1)
     if t >= wt[last]:
         return wt[last + 1], wt[last + 2], wt[last + 3]
     lo, hi = 0, n - 1  # rows with t_lo <= t < t_hi (bisection)
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if wt[b + TIME_COLS * mid] <= t:
+        if wt[b + W_TIME_COLS * mid] <= t:
             lo = mid
         else:
             hi = mid
-    a = b + TIME_COLS * lo
-    c = a + TIME_COLS
+    a = b + W_TIME_COLS * lo
+    c = a + W_TIME_COLS
     w = (t - wt[a]) / (wt[c] - wt[a])
     return (
         wt[a + 1] + w * (wt[c + 1] - wt[a + 1]),
@@ -76,9 +78,9 @@ def wind(wt: NDArray[np.float64], t: float, z: float) -> tuple[float, float, flo
     """Wind velocity (U_x, U_y, U_z) [m/s] at time t [s] and altitude z [m]."""
     nt, ng, n_p = int(wt[W_NT]), int(wt[W_NG]), int(wt[W_NP])
     ux, uy, uz = _time_part(wt, nt, t)
-    g0 = W_HEADER + TIME_COLS * nt
+    g0 = W_HEADER + W_TIME_COLS * nt
     for k in range(ng):
-        r = g0 + GUST_COLS * k
+        r = g0 + W_GUST_COLS * k
         start, dur = wt[r], wt[r + 1]
         if start <= t <= start + dur:
             s = 0.5 * wt[r + 2] * (1.0 - math.cos(2.0 * math.pi * (t - start) / dur))
@@ -86,16 +88,16 @@ def wind(wt: NDArray[np.float64], t: float, z: float) -> tuple[float, float, flo
             uy += s * wt[r + 4]
             uz += s * wt[r + 5]
     if n_p > 0:
-        p0 = g0 + GUST_COLS * ng
+        p0 = g0 + W_GUST_COLS * ng
         if n_p == 1 or z <= wt[p0]:
             return ux + wt[p0 + 1], uy + wt[p0 + 2], uz
-        last = p0 + PROFILE_COLS * (n_p - 1)
+        last = p0 + W_PROFILE_COLS * (n_p - 1)
         if z >= wt[last]:
             return ux + wt[last + 1], uy + wt[last + 2], uz
         k = p0
-        while wt[k + PROFILE_COLS] <= z:
-            k += PROFILE_COLS
-        w = (z - wt[k]) / (wt[k + PROFILE_COLS] - wt[k])
-        ux += wt[k + 1] + w * (wt[k + PROFILE_COLS + 1] - wt[k + 1])
-        uy += wt[k + 2] + w * (wt[k + PROFILE_COLS + 2] - wt[k + 2])
+        while wt[k + W_PROFILE_COLS] <= z:
+            k += W_PROFILE_COLS
+        w = (z - wt[k]) / (wt[k + W_PROFILE_COLS] - wt[k])
+        ux += wt[k + 1] + w * (wt[k + W_PROFILE_COLS + 1] - wt[k + 1])
+        uy += wt[k + 2] + w * (wt[k + W_PROFILE_COLS + 2] - wt[k + 2])
     return ux, uy, uz

@@ -159,7 +159,7 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
 def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
     """Rigid-parachute attitude and angle of attack (model/parachute.py)."""
     o = int(model.layout.node_offset[-1])
-    q = run.y[:, o + chute.PS_QUAT : o + chute.PS_QUAT + 4]
+    q = run.y[:, o + lay.PS_QUAT : o + lay.PS_QUAT + 4]
     if "quaternion_component" not in ds.coords:
         ds.coords.update(_labels("quaternion_component", ["q0", "q1", "q2", "q3"]))
     ds["parachute_quaternion"] = _var(

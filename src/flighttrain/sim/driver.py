@@ -4,12 +4,8 @@ It composes the integrator wrapper (`sim.integrator`), the event table (`sim.eve
 and a fixed output grid. The right-hand side never sees any of this: a cut link is a
 changed `link_f` argument for the next segment, never a flag inside the model.
 
-A discrete controller (control.mode = "discrete", ctl_f[CF_MODE] = MODE_HELD) works the
-same way: its ticks t_k = k / rate are breakpoints, and at each one the driver reads the
-sensors (`sim.estimator`; an ideal accelerometer at the camera from one rhs evaluation
-at the true state, with the torques held until then), evaluates the compiled control law at the
-estimated state and writes the torques into the next segment's ctl_f (zero-order hold).
-A segment that starts at an event between ticks keeps the held torques.
+A discrete controller (`sim.control`) works the same way: its ticks are segment ends,
+and at each one it writes the held torques into the next segment's ctl_f.
 """
 
 import bisect
@@ -20,19 +16,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model import control as ct
-from flighttrain.model import gondola as gd
 from flighttrain.model import layout as lay
-from flighttrain.model import parachute as chute
-from flighttrain.model.build import GW_ARG, Model
+from flighttrain.model.build import Model
 from flighttrain.model.control_setup import control_array
-from flighttrain.model.forces import rhs
 from flighttrain.model.initial import initial_state
 from flighttrain.model.lookup import table_range
 from flighttrain.sim import events as ev
 from flighttrain.sim import ripstitch_events as rse
 from flighttrain.sim import topology as tp
-from flighttrain.sim.estimator import Estimator
+from flighttrain.sim.callbacks import SegmentData, system
+from flighttrain.sim.control import DiscreteController
 from flighttrain.sim.integrator import Advance, Counters, Solver, Tolerances
 from flighttrain.sim.timeline import T_EPS, Tables, Timeline
 
@@ -113,15 +106,15 @@ def tolerances(model: Model) -> Tolerances:
     atol[model.layout.phase_index] = 1e-3  # a shedding phase error of 1 mrad is invisible
     if model.rigid:
         o = int(model.layout.node_offset[0])
-        atol[o + gd.RS_QUAT : o + gd.RS_QUAT + 4] = s.atol_angle / 2.0  # |dq| = angle / 2
-        atol[o + gd.RS_OMEGA : o + gd.RS_OMEGA + 3] = s.atol_angle
-        atol[o + gd.RS_WHEEL_ANGLE : o + gd.RS_WHEEL_ANGLE + 3] = 1e3  # never read
-        atol[o + gd.RS_WHEEL_RATE : o + gd.RS_WHEEL_RATE + 3] = 1e3 * s.atol_angle
-        atol[o + gd.RS_THETA : o + gd.RS_PHI_RATE + 1] = s.atol_angle
+        atol[o + lay.RS_QUAT : o + lay.RS_QUAT + 4] = s.atol_angle / 2.0  # |dq| = angle / 2
+        atol[o + lay.RS_OMEGA : o + lay.RS_OMEGA + 3] = s.atol_angle
+        atol[o + lay.RS_WHEEL_ANGLE : o + lay.RS_WHEEL_ANGLE + 3] = 1e3  # never read
+        atol[o + lay.RS_WHEEL_RATE : o + lay.RS_WHEEL_RATE + 3] = 1e3 * s.atol_angle
+        atol[o + lay.RS_THETA : o + lay.RS_PHI_RATE + 1] = s.atol_angle
     if model.rigid_top:
         o = int(model.layout.node_offset[-1])
-        atol[o + chute.PS_QUAT : o + chute.PS_QUAT + 4] = s.atol_angle / 2.0
-        atol[o + chute.PS_OMEGA : o + chute.PS_OMEGA + 3] = s.atol_angle
+        atol[o + lay.PS_QUAT : o + lay.PS_QUAT + 4] = s.atol_angle / 2.0
+        atol[o + lay.PS_OMEGA : o + lay.PS_OMEGA + 3] = s.atol_angle
     return Tolerances(
         rtol=s.rtol, atol=atol, max_step=s.max_step, max_steps=s.max_steps, max_order=s.max_order
     )
@@ -148,10 +141,11 @@ def _event_values(
     """The root functions of `watched` at y (as the integrator sees them)."""
     out = np.zeros(len(watched))
     if watched:
-        a = model.args(tables.link_f, tables.ctl_f, (0.0, 0.0), tables.bal_f, tables.node_f)
-        ints, vals = ev.event_table(watched)
-        ya, r = np.zeros(len(y)), np.zeros((3, 3))
-        ev.segment_events(a, ints, vals, ya, r, y, out)
+        core = model.core(
+            tables.link_f, tables.ctl_f, (0.0, 0.0), tables.bal_f, tables.node_f,
+            events=ev.event_table(watched),
+        )  # fmt: skip
+        ev.event_values(y, core, out)
     return out
 
 
@@ -203,10 +197,10 @@ def _renormalise(model: Model, y: NDArray[np.float64]) -> None:
     """Project the gondola's and the parachute's quaternions back onto |q| = 1 at a
     restart (MODEL.md sec. 1)."""
     if model.rigid:
-        o = int(model.layout.node_offset[0]) + gd.RS_QUAT
+        o = int(model.layout.node_offset[0]) + lay.RS_QUAT
         y[o : o + 4] /= np.linalg.norm(y[o : o + 4])
     if model.rigid_top:
-        o = int(model.layout.node_offset[-1]) + chute.PS_QUAT
+        o = int(model.layout.node_offset[-1]) + lay.PS_QUAT
         y[o : o + 4] /= np.linalg.norm(y[o : o + 4])
 
 
@@ -214,38 +208,7 @@ def _renormalise(model: Model, y: NDArray[np.float64]) -> None:
 _T_EPS = T_EPS
 
 
-@dataclass
-class _Clock:
-    """A discrete controller: its tick times, estimator and tick log."""
-
-    times: NDArray[np.float64]  #: all ticks in [0, t_end] [s]
-    estimator: Estimator
-    offset: int  #: node offset of the rigid gondola
-    k: int = 0  #: index of the next tick
-    log_t: list[float] = field(default_factory=list)
-    log_tau: list[NDArray[np.float64]] = field(default_factory=list)
-    log_est: list[NDArray[np.float64]] = field(default_factory=list)
-
-    def due(self, t: float) -> bool:
-        """True (once) if a tick falls at t; moves the clock past it."""
-        due = False
-        while self.k < len(self.times) and self.times[self.k] <= t + _T_EPS:
-            self.k += 1
-            due = True
-        return due
-
-
-def _clock(model: Model, ctl_f: NDArray[np.float64]) -> _Clock | None:
-    """The discrete controller of `model`, or None unless its torques are held."""
-    ctl = model.scenario.control
-    if ctl_f[ct.CF_MODE] != ct.MODE_HELD or ctl is None:
-        return None
-    n = int(np.floor(model.scenario.solver.t_end * ctl.rate + 1e-9)) + 1
-    o = int(model.layout.node_offset[0])
-    return _Clock(np.arange(n) / ctl.rate, Estimator(ctl.estimator, o), o)
-
-
-def _stops(model: Model, clock: _Clock | None) -> list[float]:
+def _stops(model: Model, clock: DiscreteController | None) -> list[float]:
     """Segment ends: breakpoints, controller ticks and t_end, sorted; times within
     _T_EPS of each other are merged into the latest of them."""
     t_end = model.scenario.solver.t_end
@@ -265,80 +228,6 @@ def _next_stop(stops: list[float], t: float) -> float:
     """The first stop after t (a discrete controller makes thousands: bisect)."""
     i = bisect.bisect_right(stops, t + _T_EPS)
     return stops[min(i, len(stops) - 1)]
-
-
-def _accelerometer(
-    model: Model,
-    o: int,
-    t: float,
-    y: NDArray[np.float64],
-    link_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    window: tuple[float, float],
-) -> tuple[float, float, float]:
-    """The acceleration the command profiler reads at a tick [m/s^2, N], chosen as in
-    continuous mode by ctl_f[CF_C_ACCEL] (control.command.acceleration): none, the whole
-    gondola's (its specific force plus gravity) or the camera mass centre's. Ideal
-    accelerometers, from one rhs evaluation at the true state with the torques held so
-    far."""
-    if ctl_f[ct.CF_C_ACCEL] == 0.0:
-        return 0.0, 0.0, 0.0
-    args = model.args(link_f, ctl_f, window)
-    ydot = np.zeros(len(y))
-    rhs(t, y, ydot, *args)
-    sys = args[GW_ARG][: gd.GW_ROWS]
-    a_c = gd.camera_acceleration(y, o, model.gon_f, sys, sys[gd.GW_U])
-    if ctl_f[ct.CF_C_ACCEL] == 2.0:
-        return a_c
-    # the whole gondola: the mass-weighted mean of G+ (structure and wheels) and camera
-    m_b = model.gon_f[gd.GF_MASS] + 3.0 * model.gon_f[gd.GF_WHEEL_MASS]
-    m_c = model.gon_f[gd.GF_CAM_MASS]
-    a = [(m_b * ydot[o + 3 + i] + m_c * a_c[i]) / (m_b + m_c) for i in range(3)]
-    return a[0], a[1], a[2]
-
-
-def _hold(
-    model: Model,
-    clock: _Clock | None,
-    t: float,
-    y: NDArray[np.float64],
-    link_f: NDArray[np.float64],
-    ctl_f: NDArray[np.float64],
-    window: tuple[float, float],
-) -> NDArray[np.float64]:
-    """The ctl_f of the segment that starts at t: a copy with fresh torques if a
-    controller tick falls at t, else ctl_f itself (between ticks the torques persist)."""
-    if clock is None or not clock.due(t):
-        return ctl_f
-    o = clock.offset
-    acc = _accelerometer(model, o, t, y, link_f, ctl_f, window)
-    y_est = clock.estimator.update(t, y)
-    gw = np.zeros((gd.GW_ROWS, gd.N_SPEEDS))
-    zero = (0.0, 0.0, 0.0)
-    gd.rigid_system(y_est, o, model.gon_f, zero, zero, 0.0, gw, np.zeros((3, 3)))
-    tau = np.zeros(5)
-    ct.control_torques(t, y_est, o, model.gon_f, ctl_f, gw, acc, tau)
-    held = ctl_f.copy()
-    held[ct.CF_HELD : ct.CF_HELD + 5] = tau
-    clock.log_t.append(t)
-    clock.log_tau.append(tau)
-    clock.log_est.append(
-        np.concatenate(
-            [
-                y_est[o + gd.RS_QUAT : o + gd.RS_QUAT + 4],
-                y_est[o + gd.RS_OMEGA : o + gd.RS_OMEGA + 3],
-            ]
-        )
-    )
-    return held
-
-
-def _store_log(run: Run, clock: _Clock | None) -> None:
-    if clock is None or not clock.log_t:
-        return
-    run.control_times = np.array(clock.log_t)
-    run.control_torques = np.array(clock.log_tau)
-    run.control_estimates = np.array(clock.log_est)
 
 
 class _Integration:
@@ -369,13 +258,13 @@ class _Integration:
             t=np.zeros(0), y=np.zeros((0, len(self.y))), link_active=np.zeros((0, 0), dtype=bool)
         )
         self.run.ctl_f = self.tabs.ctl_f
-        self.clock = _clock(model, self.tabs.ctl_f)
+        self.clock = DiscreteController.of(model, self.tabs.ctl_f)
         self.stops = _stops(model, self.clock)
         self.running = True
         self.interrupted = [False]  #: set by Ctrl-C (SIGINT) while integrating
         self.solver = Solver(
-            model.layout.size, self.tol, self.bands, self.run.counters, self.interrupted,
-            self.progress,
+            system(model.layout.size, self.bands), self.tol, self.run.counters,
+            self.interrupted, self.progress,
         )  # fmt: skip
         self.add_stops(self.timeline.stops(self.tabs.bal_f))
         self.advance_timeline()  # what fires at t = 0 is in the first sample
@@ -464,17 +353,21 @@ class _Integration:
         tabs.link_f, unloaded = rse.restart(model, tabs.link_f, y)
         for e in unloaded:
             self.log(e.name, _reason(model, e))
-        tabs.ctl_f = _hold(model, self.clock, t, y, tabs.link_f, tabs.ctl_f, (t, t_stop))
+        if self.clock is not None:
+            tabs.ctl_f = self.clock.hold(t, y, tabs.link_f, tabs.ctl_f, (t, t_stop))
         tabs.node_f = self.topo.node_f
         if self.stop_if_interrupted():
             return
-        args = model.args(tabs.link_f, tabs.ctl_f, (t, t_stop), tabs.bal_f, tabs.node_f)
-        directions = [e.direction for e in watched]
+        core = model.core(
+            tabs.link_f, tabs.ctl_f, (t, t_stop), tabs.bal_f, tabs.node_f,
+            events=ev.event_table(watched),
+        )  # fmt: skip
+        data = SegmentData(core, [e.direction for e in watched])
         # an event that fell on an output time: that sample is the post-event state
         self.store_due()
         k = self.k_out
         grid = self.t_grid[k:] if k < self.n_out else self.t_grid[:0]
-        step = self.solver.run(args, ev.event_table(watched), directions, t, y, grid, t_stop)
+        step = self.solver.run(t, y, grid, t_stop, data.address, data.directions)
         bad = _first_bad(model, step.y)
         if bad is not None:  # it failed there: keep the samples before it, stop there
             step = Advance(step.t[: bad + 1], step.y[: bad + 1], True, step.message)
@@ -509,7 +402,9 @@ class _Integration:
         run.link_state = np.repeat(links[:, :, _STATE_COLS], counts, axis=0)
         run.bal_f = self.tabs.bal_f
         run.phases = self.timeline.phases()
-        _store_log(run, self.clock)
+        log = None if self.clock is None else self.clock.log()
+        if log is not None:
+            run.control_times, run.control_torques, run.control_estimates = log
         return run
 
 
@@ -536,8 +431,8 @@ def integrate(
             it.segment()
         if it.running:
             it.store_due()  # an event at t_end itself leaves its sample to here
-            tabs = it.tabs
-            _hold(model, it.clock, it.t, it.y, tabs.link_f, tabs.ctl_f, (it.t, it.t))  # log
+            if it.clock is not None:  # a tick at t_end itself: logged
+                it.clock.hold(it.t, it.y, it.tabs.link_f, it.tabs.ctl_f, (it.t, it.t))
     finally:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)

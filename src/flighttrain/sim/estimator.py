@@ -44,7 +44,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model import gondola as gd
+from flighttrain.model import layout as lay
 from flighttrain.physics import quaternion as quat
 from flighttrain.scenario.schema import Estimator as EstimatorSpec
 
@@ -86,8 +86,8 @@ class Estimator:
     def __init__(self, spec: EstimatorSpec | None, offset: int) -> None:
         self.spec = spec if spec is not None else EstimatorSpec()
         self.noisy = self.spec.kind == "noisy"
-        self._oq = offset + gd.RS_QUAT
-        self._ow = offset + gd.RS_OMEGA
+        self._oq = offset + lay.RS_QUAT
+        self._ow = offset + lay.RS_OMEGA
         self._rng = np.random.default_rng(self.spec.seed)
         self._bias = np.asarray(self.spec.gyro_bias, dtype=float)
         self._st = self.spec.star_tracker_noise_arcsec * ARCSEC

@@ -1,13 +1,18 @@
-"""The one wrapper around the stiff integrator: SUNDIALS CVODE (BDF, orders 1-5, the
-method family of MATLAB's ode15s that the paper used) with a band linear solver fed by
-the analytic Jacobian and CVODE's own root finding.
+"""The one wrapper around the stiff integrator, for any ODE dy/dt = f(t, y): SUNDIALS
+CVODE (BDF, orders 1-5, the method family of MATLAB's ode15s that the paper used) with a
+band linear solver fed by the system's Jacobian and CVODE's own root finding.
 
-CVODE is driven through its C API (sim/sundials.py) and calls the compiled callbacks of
-sim/callbacks.py directly, so no Python runs inside an integration step. A run has one
-`Solver`; each of its segments is a restart (`Solver.run` re-initialises CVODE at the
-segment's start): discontinuities (cut links, inflation knots, controller ticks) end a
-segment and the driver opens a new one from the state there, so the BDF history never
-spans a kink.
+The solver knows nothing of flight trains. A `System` gives it the state count, the
+band of the Jacobian and the C addresses of compiled callbacks (the contract is
+sim/callback_api.py); each `Solver.run` integrates one segment with the caller's data
+address for that segment. CVODE is driven through its C API (sim/sundials.py) and calls
+the callbacks directly, and the output loop is compiled too (sim/output_loop.py), so no
+Python runs inside an integration step. A run has one `Solver`; each segment is a
+restart (CVODE re-initialised at the segment's start), so a caller ends a segment at
+every discontinuity and the BDF history never spans a kink. The method-specific calls
+all sit in `Solver`'s construction, `_start`, `run`, `_count` and the output loop's
+entry points, so a second method (ARKODE's, whose calls have the same forms) can sit
+beside BDF without touching any system.
 """
 
 import ctypes
@@ -18,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.sim import callbacks as cb
+from flighttrain.sim import callback_api as api
+from flighttrain.sim import output_loop as loop
 from flighttrain.sim import sundials as sd
 
 _INT_P = ctypes.POINTER(ctypes.c_int)
@@ -60,14 +66,26 @@ class Tolerances:
     max_order: int = 2  #: BDF order limit (solver.max_order)
 
 
-class Solver:
-    """CVODE for one run of n states: the SUNDIALS objects are made once and freed by
-    `close` (or on leaving a `with` block, or when the Solver is collected); every
-    segment re-initialises them.
+@dataclass(frozen=True)
+class System:
+    """An ODE for the solver: its size, the band of its Jacobian and the C addresses of
+    its compiled callbacks (sim/callback_api.py; `cfunc.address`)."""
 
-    Every event of a segment is terminal, located in the direction `directions[k]`
+    size: int
+    rhs: int  #: int rhs(t, y, ydot, user)
+    bandwidth: tuple[int, int]  #: (lower, upper) bandwidth of the Jacobian
+    jacobian: int | None = None  #: its band Jacobian; None: CVODE's difference quotients
+    roots: int | None = None  #: its root functions; None: it has none
+
+
+class Solver:
+    """CVODE for one run of a `System` of n states: the SUNDIALS objects are made once
+    and freed by `close` (or on leaving a `with` block, or when the Solver is collected);
+    every segment re-initialises them.
+
+    Every root of a segment is terminal, located in the direction `directions[k]`
     (-1 falling, +1 rising, 0 either). A compiled loop calls CVode for each output time
-    (`callbacks.advance_outputs`), for at most CHUNK steps in all; between two such
+    (`output_loop.advance_outputs`), for at most CHUNK steps in all; between two such
     calls the solver checks for a Ctrl-C (Python runs its handler, which sets
     `interrupted[0]`, only between C calls), for the run's step budget
     (`Tolerances.max_steps`) and calls `progress(t)` after every further PROGRESS_EVERY
@@ -81,28 +99,30 @@ class Solver:
 
     def __init__(
         self,
-        n: int,
+        system: System,
         tol: Tolerances,
-        bandwidth: tuple[int, int],
-        counters: Counters,
+        counters: Counters | None = None,
         interrupted: list[bool] | None = None,
         progress: Callable[[float], None] | None = None,
     ) -> None:
+        n = system.size
         if len(tol.atol) != n:
             raise ValueError(f"atol has {len(tol.atol)} entries for {n} states")
+        ml, mu = system.bandwidth
+        if ml < 0 or mu < 0:
+            raise ValueError(f"bandwidth {system.bandwidth}: must be >= 0")
         self.lib = lib = sd.library()
-        self.callbacks = cb.compiled()
-        self.tables = cb.Tables(n)
-        self._counters = counters
+        self.system = system
+        self.counters = self._counters = counters if counters is not None else Counters()
         self._stop = interrupted if interrupted is not None else [False]
         self._progress = progress
         self._started = False
         #: the output loop's C entry points, and its scratch for t and the step count
-        self._fns = np.zeros(cb.F_SIZE, dtype=np.int64)
-        for k, name in ((cb.F_CVODE, "CVode"), (cb.F_GET_STEPS, "CVodeGetNumSteps"),
-                        (cb.F_SET_MAX_STEPS, "CVodeSetMaxNumSteps"),
-                        (cb.F_GET_TIME, "CVodeGetCurrentTime")):  # fmt: skip
-            self._fns[k] = ctypes.cast(getattr(lib, name), ctypes.c_void_p).value or 0
+        self._fns = np.zeros(loop.F_SIZE, dtype=np.int64)
+        for k, name in ((loop.F_STEP, "CVode"), (loop.F_GET_STEPS, "CVodeGetNumSteps"),
+                        (loop.F_SET_MAX_STEPS, "CVodeSetMaxNumSteps"),
+                        (loop.F_GET_TIME, "CVodeGetCurrentTime")):  # fmt: skip
+            self._fns[k] = lib.address(name)
         self._tret = np.zeros(2)
         self._count_buf = np.zeros(1, dtype=np.int64)
         self._tol = tol
@@ -114,25 +134,22 @@ class Solver:
         h.atol = _made(lib.N_VNew_Serial(n, h.ctx), "N_VNew_Serial")
         self.y_np = sd.vector_array(lib, h.y, n)
         sd.vector_array(lib, h.atol, n)[:] = tol.atol
-        ml, mu = bandwidth
         h.a = _made(lib.SUNBandMatrix(n, mu, ml, h.ctx), "SUNBandMatrix")
         h.ls = _made(lib.SUNLinSol_Band(h.y, h.a, h.ctx), "SUNLinSol_Band")
         h.mem.value = _made(lib.CVodeCreate(sd.CV_BDF, h.ctx), "CVodeCreate")
-        table = self.tables.table
-        table[cb.M_NV_OFF], table[cb.M_BAND_OFF] = lib.nvector_data_offset, lib.band_data_offset
-        table[cb.M_LDIM] = lib.SUNBandMatrix_LDim(h.a)
-        table[cb.M_SMU] = lib.SUNBandMatrix_StoredUpperBandwidth(h.a)
-        table[cb.M_ML], table[cb.M_MU] = ml, mu
+        #: what the callbacks read through `user` (sim/callback_api.py)
+        self.header = api.header_words(lib, n, h.a, ml, mu)
 
     def _start(self, t0: float) -> None:
         """The first segment: CVodeInit and the settings that hold for the run."""
         lib, h, tol = self.lib, self._handles, self._tol
         mem = h.mem
-        _check(lib.CVodeInit(mem, self.callbacks.rhs.address, t0, h.y), "CVodeInit")
-        _check(lib.CVodeSetUserData(mem, self.tables.address), "CVodeSetUserData")
+        _check(lib.CVodeInit(mem, self.system.rhs, t0, h.y), "CVodeInit")
+        _check(lib.CVodeSetUserData(mem, self.header.ctypes.data), "CVodeSetUserData")
         _check(lib.CVodeSVtolerances(mem, tol.rtol, h.atol), "CVodeSVtolerances")
         _check(lib.CVodeSetLinearSolver(mem, h.ls, h.a), "CVodeSetLinearSolver", linear=True)
-        _check(lib.CVodeSetJacFn(mem, self.callbacks.jacobian.address), "CVodeSetJacFn", True)
+        if self.system.jacobian is not None:
+            _check(lib.CVodeSetJacFn(mem, self.system.jacobian), "CVodeSetJacFn", True)
         _check(lib.CVodeSetMaxOrd(mem, tol.max_order), "CVodeSetMaxOrd")
         _check(lib.CVodeSetMaxStep(mem, tol.max_step), "CVodeSetMaxStep")
         lib.CVodeSetNoInactiveRootWarn(mem)
@@ -150,32 +167,34 @@ class Solver:
 
     def run(
         self,
-        args: tuple[NDArray[np.float64], ...],
-        events: tuple[NDArray[np.int64], NDArray[np.float64]],
-        directions: list[int],
         t0: float,
         y0: NDArray[np.float64],
         times: NDArray[np.float64],
         t_stop: float,
+        data: int = 0,
+        directions: list[int] | None = None,
     ) -> Advance:
-        """One segment from (t0, y0) with model arguments `args` (`Model.args`) and the
-        event rows `events` (`events.event_table`): integrate to t_stop, returning the
-        state at each of `times` (those strictly between t0 and t_stop) on the way,
-        stopping early at an event, an interrupt or a failure."""
+        """One segment from (t0, y0): integrate to t_stop, returning the state at each
+        of `times` (those strictly between t0 and t_stop) on the way, stopping early at
+        a root, an interrupt or a failure. `data` is the address the callbacks read as
+        `callback_api.data` during this segment (its memory must outlive the call);
+        `directions[k]` the direction in which root k is located (-1 falling, +1
+        rising, 0 either; one per root function value the system's `roots` writes,
+        none without)."""
         if not self._free.alive:
             raise sd.SundialsError("the solver is closed")
-        if len(directions) != len(events[1]):
-            raise ValueError(f"{len(events[1])} events but {len(directions)} directions")
+        dirs = np.array(directions or [], dtype=np.intc)  # CVODE copies them
+        if len(dirs) and self.system.roots is None:
+            raise ValueError(f"{len(dirs)} root directions, but the system has no roots")
         lib, h = self.lib, self._handles
-        self.tables.bind(args, *events)
+        self.header[api.H_DATA] = data
+        self.header[api.H_NROOTS] = len(dirs)
         self.y_np[:] = y0
         if not self._started:
             self._start(t0)
         else:
             _check(lib.CVodeReInit(h.mem, t0, h.y), "CVodeReInit")
-        dirs = np.array(directions, dtype=np.intc)  # CVODE copies them
-        root = self.callbacks.root.address
-        _check(lib.CVodeRootInit(h.mem, len(dirs), root), "CVodeRootInit")
+        _check(lib.CVodeRootInit(h.mem, len(dirs), self.system.roots or 0), "CVodeRootInit")
         if len(dirs):
             _check(lib.CVodeSetRootDirection(h.mem, dirs.ctypes.data_as(_INT_P)), "root direction")
         _check(lib.CVodeSetStopTime(h.mem, t_stop), "CVodeSetStopTime")
@@ -201,7 +220,7 @@ class Solver:
         c.jacobian_evaluations += n.value
 
     def _advance(self, outputs: NDArray[np.float64], t0: float, n_ev: int) -> Advance:
-        """The output loop (`callbacks.advance_outputs`, compiled) in calls of at most
+        """The output loop (`output_loop.advance_outputs`, compiled) in calls of at most
         CHUNK steps; between two, the step budget, the progress report and Ctrl-C."""
         mem, y = self._handles.mem.value, self._handles.y
         assert mem is not None and y is not None  # made in __init__, freed only by close
@@ -217,7 +236,7 @@ class Solver:
         i = k = 0
         t_stop = float(outputs[-1])
         while i < len(outputs):
-            i, k, flag, taken = cb.advance_outputs(
+            i, k, flag, taken = loop.advance_outputs(
                 self._fns, mem, y, self.y_np, tret, self._count_buf, outputs, i, t_out, y_out,
                 k, max(0, min(self.CHUNK, budget - steps)), t_stop,
             )  # fmt: skip

@@ -55,10 +55,7 @@ def restart(
     for j in np.flatnonzero(link_f[:, lay.L_TEARING] != 0.0):
         event = ev.Event("ripstitch_unload", ev.LINK_RATE, a=int(j))
         rate = np.zeros(1)
-        ints, vals = ev.event_table([event])
-        ya = link_view(model, y)
-        no = model.layout.node_offset
-        ev.event_values(y, ya, rate, ints, vals, no, model.link_i, link_f)
+        ev.event_values(y, model.core(link_f, events=ev.event_table([event])), rate)
         if rate[0] < 0.0:
             fired.append(event)
             link_f = apply(event, link_f, y, model)

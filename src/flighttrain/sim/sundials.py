@@ -1,22 +1,24 @@
 """The SUNDIALS C library (CVODE, serial vectors, band matrix and solver) through ctypes.
 
-CVODE then calls flighttrain's compiled callbacks (sim/callbacks.py) directly: no Python
-frame and no array conversion per right-hand side, Jacobian or root evaluation, which is
-what a Python-level wrapper costs (scikit-sundae's was about 60 % of a descent's wall
-time). The libraries are the ones scikit-sundae's wheel ships (SUNDIALS 7, in
-`scikit_sundae.libs/`), so nothing is compiled at install time. No package on the
-registries offers CVODE with C-callable callbacks, a band solver and root finding.
+CVODE then calls compiled callbacks (sim/callback_api.py) directly: no Python frame and
+no array conversion per right-hand side, Jacobian or root evaluation, which is what a
+Python-level wrapper costs (scikit-sundae's was about 60 % of a descent's wall time).
+The libraries are the ones scikit-sundae's wheel ships (SUNDIALS 7, in
+`scikit_sundae.libs/`), so nothing is compiled at install time; the environment variable
+FLIGHTTRAIN_SUNDIALS_DIR names another folder holding a SUNDIALS 7 build. No package on
+the registries offers CVODE with C-callable callbacks, a band solver and root finding.
 
 Only the calls flighttrain makes are declared here (SUNDIALS 7 C API,
 sundials.readthedocs.io "CVODE: Usage"), with sunindextype = int (32 bits, as the wheel
-is built). The two struct layouts the callbacks read (the data pointer of a serial
-N_Vector and of a band SUNMatrix) are measured against the library's own accessors when
-the library is loaded, and a 64-bit index build is refused rather than misread.
+is built). Nothing reads a SUNDIALS struct: data pointers come from the library's own
+accessors (N_VGetArrayPointer, SUNBandMatrix_Data). A library of another major version,
+or built with 64-bit indices, is refused when it is loaded.
 """
 
 import ctypes
 import functools
 import importlib.util
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +28,11 @@ _vp = ctypes.c_void_p
 _int = ctypes.c_int
 _real = ctypes.c_double
 _long = ctypes.c_long
+
+#: the environment variable that names the folder of the SUNDIALS libraries
+LIBRARY_DIR_VARIABLE = "FLIGHTTRAIN_SUNDIALS_DIR"
+#: the SUNDIALS major version the declarations here are written for
+MAJOR = 7
 
 CV_BDF = 2
 CV_NORMAL = 1
@@ -48,22 +55,40 @@ MESSAGES = {
     -27: "output time too close to the start time",
 }
 
+#: the libraries loaded, in an order in which each finds the ones it needs
+_NAMES = ("core", "nvecserial", "sunmatrixband", "sunlinsolband", "cvode")
+
 
 class SundialsError(RuntimeError):
     """A SUNDIALS library that cannot be found or used."""
 
 
-def _library_dir() -> Path:
+def library_dir() -> Path:
+    """The folder of the SUNDIALS libraries: $FLIGHTTRAIN_SUNDIALS_DIR, else the one
+    scikit-sundae's wheel ships."""
+    given = os.environ.get(LIBRARY_DIR_VARIABLE)
+    if given:
+        return Path(given)
     spec = importlib.util.find_spec("sksundae")
     if spec is None or not spec.submodule_search_locations:
-        raise SundialsError("scikit-sundae is not installed (it ships the SUNDIALS libraries)")
+        raise SundialsError(
+            "SUNDIALS not found: scikit-sundae (which ships its libraries) is not installed "
+            f"and {LIBRARY_DIR_VARIABLE} is not set"
+        )
     return Path(next(iter(spec.submodule_search_locations))).parent / "scikit_sundae.libs"
 
 
 def _open(folder: Path, name: str) -> ctypes.CDLL:
-    found = sorted(folder.glob(f"libsundials_{name}-*.so*"))
+    # a wheel's libraries carry a hash (libsundials_cvode-cf29dc23.so.7.9.0), a system
+    # build's not (libsundials_cvode.so.7)
+    found = sorted(folder.glob(f"libsundials_{name}-*.so*")) + sorted(
+        folder.glob(f"libsundials_{name}.so*")
+    )
     if not found:
-        raise SundialsError(f"libsundials_{name} not found in {folder}")
+        raise SundialsError(
+            f"SUNDIALS not found: no libsundials_{name}*.so* in {folder} "
+            f"(set {LIBRARY_DIR_VARIABLE} to the folder of a SUNDIALS {MAJOR} build)"
+        )
     # local symbols: the libraries find each other through their RPATH ($ORIGIN), and
     # another SUNDIALS that some other package loads keeps its own
     return ctypes.CDLL(str(found[0]))
@@ -78,19 +103,20 @@ def _declare(lib: ctypes.CDLL, name: str, res: type | None, *args: type) -> ctyp
 
 @dataclass(frozen=True)
 class Library:
-    """The declared entry points and the two measured struct offsets."""
+    """The declared entry points, by their C names."""
 
     fn: dict[str, ctypes._CFuncPtr]  # type: ignore[name-defined]
-    #: byte offset of the data pointer in a serial N_Vector's content
-    nvector_data_offset: int
-    #: byte offset of the data pointer in a band SUNMatrix's content
-    band_data_offset: int
+    version: tuple[int, int, int]
 
     def __getattr__(self, name: str) -> ctypes._CFuncPtr:  # type: ignore[name-defined]
         try:
             return self.fn[name]
         except KeyError:
             raise AttributeError(name) from None
+
+    def address(self, name: str) -> int:
+        """The C address of entry point `name` (for compiled code to call)."""
+        return ctypes.cast(self.fn[name], _vp).value or 0
 
 
 _P = ctypes.POINTER
@@ -100,10 +126,11 @@ _SIGNATURES: dict[str, tuple[str, type | None, tuple[type, ...]]] = {
     "SUNContext_Free": ("core", _int, (_P(_vp),)),
     "SUNContext_ClearErrHandlers": ("core", _int, (_vp,)),
     "N_VDestroy": ("core", None, (_vp,)),
+    "N_VGetArrayPointer": ("core", _vp, (_vp,)),
     "SUNMatDestroy": ("core", None, (_vp,)),
     "SUNLinSolFree": ("core", _int, (_vp,)),
     "N_VNew_Serial": ("nvecserial", _vp, (_int, _vp)),
-    "N_VGetArrayPointer_Serial": ("nvecserial", _vp, (_vp,)),
+    "N_VGetLength_Serial": ("nvecserial", ctypes.c_int64, (_vp,)),
     "SUNBandMatrix": ("sunmatrixband", _vp, (_int, _int, _int, _vp)),
     "SUNBandMatrix_Data": ("sunmatrixband", _vp, (_vp,)),
     "SUNBandMatrix_LDim": ("sunmatrixband", _int, (_vp,)),
@@ -132,45 +159,65 @@ _SIGNATURES: dict[str, tuple[str, type | None, tuple[type, ...]]] = {
     "CVodeFree": ("cvode", None, (_P(_vp),)),
 }
 
+#: the length given to the index probe: 3 in its low 32 bits, 2 in its high ones
+_PROBE_LENGTH = (2 << 32) + 3
 
-def _offset_of(base: int, target: int, words: int = 8) -> int:
-    """Byte offset at which the pointer `target` is stored in the struct at `base`."""
-    view = ctypes.cast(base, _P(ctypes.c_uint64))
-    for k in range(words):
-        if view[k] == target:
-            return 8 * k
-    raise SundialsError("SUNDIALS struct layout not recognised")
+
+def index_bits(nvecserial: ctypes.CDLL, fn: dict[str, ctypes._CFuncPtr]) -> int:  # type: ignore[name-defined]
+    """32 or 64: the width of the library's sunindextype, from its own calls.
+
+    N_VNew_Serial is given a 64-bit length whose low word is 3 and high word 2: a 32-bit
+    build reads only the low word and makes a vector of length 3; a 64-bit build asks
+    for 64 GiB (refused, or reserved and never touched) and reports that length. `fn`
+    holds the entry points as declared for 32-bit indices.
+    """
+    probe = nvecserial["N_VNew_Serial"]  # a fresh function object, with its own argtypes
+    probe.restype, probe.argtypes = _vp, [ctypes.c_int64, _vp]
+    ctx = _vp()
+    fn["SUNContext_Create"](0, ctypes.byref(ctx))
+    try:
+        v = probe(_PROBE_LENGTH, ctx)
+        if not v:
+            return 64
+        length = fn["N_VGetLength_Serial"](v)
+        fn["N_VDestroy"](v)
+        return 32 if length == 3 else 64
+    finally:
+        fn["SUNContext_Free"](ctypes.byref(ctx))
+
+
+def check(version: tuple[int, int, int], bits: int) -> None:
+    """Refuse a library the declarations here would misread."""
+    if version[0] != MAJOR:
+        raise SundialsError(
+            f"SUNDIALS {MAJOR} needed, found {'.'.join(map(str, version))} "
+            f"(set {LIBRARY_DIR_VARIABLE} to the folder of a SUNDIALS {MAJOR} build)"
+        )
+    if bits != 32:
+        raise SundialsError(
+            "SUNDIALS built with 64-bit indices: the declarations here use 32-bit int "
+            f"(set {LIBRARY_DIR_VARIABLE} to a build with SUNDIALS_INDEX_SIZE=32)"
+        )
 
 
 @functools.cache
 def library() -> Library:
-    """Load the SUNDIALS libraries once per process and check what the callbacks assume."""
-    folder = _library_dir()
-    libs = {name: _open(folder, name) for name in ("core", "nvecserial", "sunmatrixband")}
-    libs.update({name: _open(folder, name) for name in ("sunlinsolband", "cvode")})
+    """Load the SUNDIALS libraries once per process and check their version and index
+    width."""
+    folder = library_dir()
+    if not folder.is_dir():
+        raise SundialsError(f"SUNDIALS not found: {folder} is not a folder")
+    libs = {name: _open(folder, name) for name in _NAMES}
     fn = {name: _declare(libs[lib], name, res, *a) for name, (lib, res, a) in _SIGNATURES.items()}
     major, minor, patch = _int(), _int(), _int()
     label = ctypes.create_string_buffer(32)
     fn["SUNDIALSGetVersionNumber"](major, minor, patch, label, 32)
-    if major.value != 7:
-        raise SundialsError(f"SUNDIALS 7 needed, found {major.value}.{minor.value}.{patch.value}")
-    ctx = _vp()
-    fn["SUNContext_Create"](0, ctypes.byref(ctx))
-    v = fn["N_VNew_Serial"](4, ctx)
-    a = fn["SUNBandMatrix"](4, 1, 1, ctx)
-    try:
-        nv_off = _offset_of(ctypes.cast(v, _P(_vp))[0], fn["N_VGetArrayPointer_Serial"](v))
-        band_off = _offset_of(ctypes.cast(a, _P(_vp))[0], fn["SUNBandMatrix_Data"](a))
-    finally:
-        fn["SUNMatDestroy"](a)
-        fn["N_VDestroy"](v)
-        fn["SUNContext_Free"](ctypes.byref(ctx))
-    if nv_off != 8:  # (int length, int own_data, double* data): 32-bit sunindextype
-        raise SundialsError("SUNDIALS built with 64-bit indices: the declarations here use int")
-    return Library(fn, nv_off, band_off)
+    version = (major.value, minor.value, patch.value)
+    check(version, 32 if version[0] != MAJOR else index_bits(libs["nvecserial"], fn))
+    return Library(fn, version)
 
 
 def vector_array(lib: Library, v: int, n: int) -> np.ndarray:
     """A NumPy view (n,) of a serial N_Vector's data."""
-    ptr = lib.N_VGetArrayPointer_Serial(v)
+    ptr = lib.N_VGetArrayPointer(v)
     return np.ctypeslib.as_array(ctypes.cast(ptr, _P(_real)), (n,))

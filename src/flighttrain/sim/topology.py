@@ -9,10 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from flighttrain.model import forces
 from flighttrain.model import layout as lay
-from flighttrain.model import parachute as chute
 from flighttrain.model.build import Model
-from flighttrain.model.forces import attachment_copy
 from flighttrain.scenario.schema import PARACHUTE_TYPES, Balloon
 from flighttrain.sim import events as ev
 
@@ -109,13 +108,9 @@ def land(topo: Topology, event: ev.Event, y: NDArray[np.float64], model: Model) 
     y[o + 2] = model.scenario.ground_altitude
     y[o + 3 : o + 6] = 0.0
     if model.rigid_top and event.a == model.n_nodes - 1:
-        y[o + chute.PS_OMEGA : o + chute.PS_OMEGA + 3] = 0.0  # and it stops turning
+        y[o + lay.PS_OMEGA : o + lay.PS_OMEGA + 3] = 0.0  # and it stops turning
 
 
 def link_view(model: Model, y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The state as the links see it (model.forces.attachment_copy): a copy."""
-    ya = y.copy()
-    if model.rigid or model.rigid_top:
-        no = model.layout.node_offset
-        attachment_copy(y, ya, no, model.gon_f, model.par_f, np.zeros((3, 3)))
-    return ya
+    """The state as the links see it (model.forces.link_view): a copy."""
+    return forces.link_view(y, model.core()).copy()
