@@ -95,3 +95,10 @@ def roots_out(h: NDArray[np.int64], g: Any) -> NDArray[np.float64]:
 def data(h: NDArray[np.int64]) -> int:
     """The caller's address for the segment."""
     return h[H_DATA]
+
+
+@numba.njit(inline="always")
+def data_array(h: NDArray[np.int64], n: int) -> NDArray[np.float64]:
+    """The caller's data as n float64 values (a view), for a system whose data is a
+    plain parameter array."""
+    return carray(pointer(h[H_DATA]), (n,), np.float64)

@@ -200,13 +200,13 @@ def check(version: tuple[int, int, int], bits: int) -> None:
         )
 
 
-@functools.cache
-def library() -> Library:
-    """Load the SUNDIALS libraries once per process and check their version and index
-    width."""
-    folder = library_dir()
+def load(folder: Path) -> Library:
+    """Load the SUNDIALS libraries in `folder` and check their version and index width."""
     if not folder.is_dir():
-        raise SundialsError(f"SUNDIALS not found: {folder} is not a folder")
+        raise SundialsError(
+            f"SUNDIALS not found: {folder} is not a folder (looked for libsundials_cvode*.so*; "
+            f"set {LIBRARY_DIR_VARIABLE} to the folder of a SUNDIALS {MAJOR} build)"
+        )
     libs = {name: _open(folder, name) for name in _NAMES}
     fn = {name: _declare(libs[lib], name, res, *a) for name, (lib, res, a) in _SIGNATURES.items()}
     major, minor, patch = _int(), _int(), _int()
@@ -215,6 +215,12 @@ def library() -> Library:
     version = (major.value, minor.value, patch.value)
     check(version, 32 if version[0] != MAJOR else index_bits(libs["nvecserial"], fn))
     return Library(fn, version)
+
+
+@functools.cache
+def library() -> Library:
+    """The SUNDIALS libraries of `library_dir()`, loaded once per process."""
+    return load(library_dir())
 
 
 def vector_array(lib: Library, v: int, n: int) -> np.ndarray:
