@@ -1,5 +1,6 @@
-"""Pointing and attitude control of the rigid gondola (paper Sec. V.B, Eq. 7; MODEL.md
-sec. 6), compiled for the right-hand side, plus the actuator limits and wheel friction.
+"""Pointing and attitude control of the rigid gondola (paper Sec. V.B, Eq. 7;
+docs/control.md), compiled for the right-hand side, plus the actuator limits and wheel
+friction.
 
 Both loops use the law of paper Eq. 7,
 
@@ -32,7 +33,7 @@ from flighttrain.model import gondola as gd
 from flighttrain.model import layout as lay
 from flighttrain.physics import quaternion as quat
 from flighttrain.physics import vector as vec3
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 #: fraction of the wheel speed range over which the motor torque fades to zero
 SPEED_TAPER = 0.05
@@ -64,11 +65,8 @@ def camera_kinematics(
     pos = vec3.matvec(gw, lay.GW_R, p)
     vel = vec3.matvec(gw, lay.GW_R, (a[0] + b[0], a[1] + b[1], a[2] + b[2]))
     c1 = (gw[lay.GW_RGC, 0], gw[lay.GW_RGC + 1, 0], gw[lay.GW_RGC + 2, 0])
-    return (
-        (y[o] + pos[0], y[o + 1] + pos[1], y[o + 2] + pos[2]),
-        (y[o + 3] + vel[0], y[o + 4] + vel[1], y[o + 5] + vel[2]),
-        c1,
-    )
+    x, y_, z, vx, vy, vz = vec3.body_point(y, o, pos, vel)
+    return (x, y_, z), (vx, vy, vz), c1
 
 
 @jit

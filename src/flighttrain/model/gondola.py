@@ -1,5 +1,5 @@
 """The rigid gondola with three reaction wheels and a two-axis gimballed camera
-(paper Sec. II.B, Eq. 1-3; MODEL.md sec. 2-3), by Kane's projection method.
+(paper Sec. II.B, Eq. 1-3; docs/model.md), by Kane's projection method.
 
 Generalised speeds u (11): v_G, the velocity of G+ (gondola and wheels' mass centre) in
 N components; omega, the angular velocity of G in G components; the wheel spin rates
@@ -9,7 +9,7 @@ phi-dot (inner, about e_phi = (sin theta, -cos theta, 0) in G).
 For every body b the code builds its partial velocities V_b (3 x 11, here in G
 components: R orthogonal leaves the dot products of Eq. 2 unchanged) and partial angular
 velocities W_b, and the remainders a_rem, alpha_rem of its accelerations that do not
-depend on du/dt, and assembles (MODEL.md sec. 3)
+depend on du/dt, and assembles (docs/model.md)
 
     M = sum m V^T V + W^T J W                                        (paper Eq. 2)
     c = sum m V^T a_rem + W^T (J alpha_rem + omega_b x J omega_b)     (from paper Eq. 1)
@@ -66,8 +66,16 @@ from flighttrain.model.layout import (
     RS_WHEEL_RATE,
 )
 from flighttrain.physics import quaternion as quat
-from flighttrain.physics._jit import jit
-from flighttrain.physics.vector import cross, dot, inertia_times, mat_t_vec, matvec, vec
+from flighttrain.physics.jit import jit
+from flighttrain.physics.vector import (
+    body_point,
+    cross,
+    dot,
+    inertia_times,
+    mat_t_vec,
+    matvec,
+    vec,
+)
 
 
 @jit
@@ -429,13 +437,4 @@ def attachment(
     h1 = vec(gf, GF_ATTACH)
     w = (y[o + RS_OMEGA], y[o + RS_OMEGA + 1], y[o + RS_OMEGA + 2])
     wh = cross(w, h1)
-    p = matvec(r, 0, h1)
-    v = matvec(r, 0, wh)
-    return (
-        y[o] + p[0],
-        y[o + 1] + p[1],
-        y[o + 2] + p[2],
-        y[o + 3] + v[0],
-        y[o + 4] + v[1],
-        y[o + 5] + v[2],
-    )
+    return body_point(y, o, matvec(r, 0, h1), matvec(r, 0, wh))

@@ -1,5 +1,5 @@
 """The rigid parachute: a 6-DOF body with added mass and inertia and aerodynamic
-coefficients vs angle of attack (paper Sec. II.A; MODEL.md sec. 4; docs/parachute.md).
+coefficients vs angle of attack (paper Sec. II.A; docs/model.md; docs/parachute.md).
 
 State block (13 values from offset o): mass-centre position r and velocity v (N), the
 attitude quaternion q (scalar first, P -> N, physics.quaternion), the angular velocity w
@@ -60,7 +60,7 @@ from flighttrain.model.layout import (
 from flighttrain.model.lookup import atmosphere
 from flighttrain.model.wind_field import wind
 from flighttrain.physics import quaternion as quat
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 from flighttrain.physics.parachute_aero import (
     canopy_loads,
     flow_angle,
@@ -68,7 +68,7 @@ from flighttrain.physics.parachute_aero import (
     pack_table,
     table_coefficients,
 )
-from flighttrain.physics.vector import cross, vec
+from flighttrain.physics.vector import body_point, cross, vec
 from flighttrain.scenario.rigid_parachute import RigidParachute
 
 #: spacing of the default model's table [deg]: linear interpolation of sin(alpha) on it
@@ -150,16 +150,7 @@ def attachment(
     """Position [m] and velocity [m/s] (N) of the confluence point, where the riser hangs."""
     q = _attitude(y, o)
     h = vec(pf, PF_CONF)
-    p = _to_n(q, h)
-    v = _to_n(q, cross(_omega(y, o), h))
-    return (
-        y[o] + p[0],
-        y[o + 1] + p[1],
-        y[o + 2] + p[2],
-        y[o + 3] + v[0],
-        y[o + 4] + v[1],
-        y[o + 5] + v[2],
-    )
+    return body_point(y, o, _to_n(q, h), _to_n(q, cross(_omega(y, o), h)))
 
 
 @jit

@@ -8,7 +8,7 @@ helpers.
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 Vec3 = tuple[float, float, float]
 
@@ -58,4 +58,22 @@ def inertia_times(a: NDArray[np.float64], k: int, v: Vec3) -> Vec3:
         a[k] * v[0] + a[k + 1] * v[1] + a[k + 2] * v[2],
         a[k + 3] * v[0] + a[k + 4] * v[1] + a[k + 5] * v[2],
         a[k + 6] * v[0] + a[k + 7] * v[1] + a[k + 8] * v[2],
+    )
+
+
+@jit
+def body_point(
+    y: NDArray[np.float64], o: int, p: Vec3, v: Vec3
+) -> tuple[float, float, float, float, float, float]:
+    """Position and velocity (N) of a point fixed on a rigid body whose reference point's
+    position and velocity are y[o:o+6]: p = R r is the point's offset and v = R (w x r)
+    its velocity relative to the reference point, both in N [m, m/s] (rigid-body
+    kinematics, e.g. Kane and Levinson, Dynamics: Theory and Applications, 1985, eq. 2.7.1)."""
+    return (
+        y[o] + p[0],
+        y[o + 1] + p[1],
+        y[o + 2] + p[2],
+        y[o + 3] + v[0],
+        y[o + 4] + v[1],
+        y[o + 5] + v[2],
     )

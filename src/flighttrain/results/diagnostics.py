@@ -6,24 +6,28 @@ from numpy.typing import NDArray
 from flighttrain.model import layout as lay
 from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.model.build import Model
-from flighttrain.model.forces import attachment_copy, link_force
-from flighttrain.model.layout import L_L0, L_TEARING, L_TORN
+from flighttrain.model.forces import link_force, link_view
+from flighttrain.model.layout import L_L0, L_TEARING, L_TORN, Core
 from flighttrain.model.wind_field import wind
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 def attachment_states(model: Model, y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """States as the links see them: with a rigid gondola, node 0's position and velocity
-    are those of its attachment point H1, with a rigid parachute the top node's those of
-    its confluence point (model.forces.attachment_copy)."""
+    """States (n_samples, n_states) as the links see them: with a rigid gondola, node 0's
+    position and velocity are those of its attachment point H1, with a rigid parachute the
+    top node's those of its confluence point (model.forces.link_view)."""
     if not (model.rigid or model.rigid_top):
         return y
     out = np.empty_like(y)
-    r = np.zeros((3, 3))
-    no = model.layout.node_offset
-    for k in range(len(y)):
-        attachment_copy(y[k], out[k], no, model.gon_f, model.par_f, r)
+    _link_views(y, model.core(), out)
     return out
+
+
+@jit
+def _link_views(y: NDArray[np.float64], core: Core, out: NDArray[np.float64]) -> None:
+    """out[k] = `link_view` of sample k, in one compiled loop."""
+    for k in range(y.shape[0]):
+        out[k] = link_view(y[k], core)
 
 
 def link_tensions(
@@ -47,20 +51,22 @@ def link_tensions(
     rate = np.einsum("tlk,tlk->tl", d / length[..., None], vel[:, hi] - vel[:, lo])
     out = np.zeros_like(length)
     state = link_state if link_state is not None and link_state.shape[1] else np.zeros((0, 0, 3))
-    _tensions(model.link_f.copy(), state, length, rate, out)
+    _tensions(model.core(link_f=model.link_f.copy()), state, length, rate, out)
     return np.where(active, out, 0.0)
 
 
 @jit
 def _tensions(
-    table: NDArray[np.float64],
+    core: Core,
     state: NDArray[np.float64],
     length: NDArray[np.float64],
     rate: NDArray[np.float64],
     out: NDArray[np.float64],
 ) -> None:
     """out[k, j] = the tension `link_force` gives link j at sample k [N], with the
-    sample's ripstitch state and unstretched length from `state` when it has rows."""
+    sample's ripstitch state and unstretched length from `state` when it has rows
+    (written into core.link_f, a copy)."""
+    table = core.link_f
     for k in range(length.shape[0]):
         if state.shape[0] > 0:
             for j in range(table.shape[0]):
@@ -83,10 +89,9 @@ def balloon_radius(
     if len(model.bal_i) == 0:
         return np.full(len(t), np.nan)
     table = model.bal_f if bal_f is None or len(bal_f) == 0 else bal_f
-    bi = model.bal_i[0]
-    o = model.layout.node_offset[bi[lay.BI_NODE]]
+    o = model.layout.node_offset[model.bal_i[0, lay.BI_NODE]]
     out = np.empty(len(t))
-    _radii(t, y[:, o + 2], y[:, o + 5], bi, table[0], model.infl, model.atm, out)
+    _radii(t, y[:, o + 2], y[:, o + 5], model.core(bal_f=table), out)
     return out
 
 
@@ -95,16 +100,14 @@ def _radii(
     t: NDArray[np.float64],
     h: NDArray[np.float64],
     vz: NDArray[np.float64],
-    bi: NDArray[np.int64],
-    bf: NDArray[np.float64],
-    infl: NDArray[np.float64],
-    atm: NDArray[np.float64],
+    core: Core,
     out: NDArray[np.float64],
 ) -> None:
-    """out[k] = the radius `balloon_properties` gives at sample k [m] (one compiled loop:
-    a Python call per sample costs more than the sample)."""
+    """out[k] = the radius `balloon_properties` gives the first balloon at sample k [m]
+    (one compiled loop: a Python call per sample costs more than the sample)."""
+    bi, bf = core.bal_i[0], core.bal_f[0]
     for k in range(len(t)):
-        out[k] = balloon_properties(t[k], h[k], vz[k], bi, bf, infl, atm)[0]
+        out[k] = balloon_properties(t[k], h[k], vz[k], bi, bf, core.infl, core.atm)[0]
 
 
 def swing_top_node(model: Model) -> int:
@@ -136,17 +139,14 @@ def wind_at_node(
     """Wind velocity (n_samples, 3) [m/s] at a node's altitude, read from the same
     compiled table as the forces (model.wind_field)."""
     out = np.empty((len(t), 3))
-    _winds(model.wind, t, y[:, model.layout.node_offset[node] + 2], out)
+    _winds(t, y[:, model.layout.node_offset[node] + 2], model.core(), out)
     return out
 
 
 @jit
 def _winds(
-    wt: NDArray[np.float64],
-    t: NDArray[np.float64],
-    z: NDArray[np.float64],
-    out: NDArray[np.float64],
+    t: NDArray[np.float64], z: NDArray[np.float64], core: Core, out: NDArray[np.float64]
 ) -> None:
     """out[k] = the wind `wind` gives at (t[k], z[k]) [m/s], in one compiled loop."""
     for k in range(len(t)):
-        out[k, 0], out[k, 1], out[k, 2] = wind(wt, t[k], z[k])
+        out[k, 0], out[k, 1], out[k, 2] = wind(core.wind, t[k], z[k])
