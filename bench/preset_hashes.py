@@ -1,5 +1,6 @@
-"""Hashes of every scenario preset's run (t, y, link tables, counters, events), so a
-refactor of the numeric core can show that it changed no result, bit for bit.
+"""Hashes of every scenario preset's run (t, y, link tables, counters, events) and of
+its results dataset (every variable's values), so a refactor of the numeric core can
+show that it changed no result, bit for bit.
 
     .venv/bin/python bench/preset_hashes.py [--skip NAME ...] [-o FILE]
 
@@ -12,12 +13,17 @@ import hashlib
 import json
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from flighttrain.model.build import build_model
+from flighttrain.results.dataset import build_dataset
 from flighttrain.scenario.load import list_presets, load_scenario
 from flighttrain.sim.driver import Run, integrate
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 HERE = Path(__file__).resolve().parent
 
@@ -28,6 +34,16 @@ def _digest(*arrays: np.ndarray) -> str:
         a = np.ascontiguousarray(a)
         h.update(str(a.dtype).encode() + str(a.shape).encode())
         h.update(a.tobytes())
+    return h.hexdigest()[:16]
+
+
+def dataset_digest(ds: "xr.Dataset") -> str:
+    """One hash of every data variable's and coordinate's values, by name."""
+    h = hashlib.sha256()
+    for name in sorted(map(str, ds.variables)):
+        v = np.asarray(ds[name].values)
+        h.update(name.encode())
+        h.update((_digest(v) if v.dtype.kind in "biuf" else repr(v.tolist())).encode())
     return h.hexdigest()[:16]
 
 
@@ -63,7 +79,8 @@ def main() -> None:
         start = time.perf_counter()
         run = integrate(model)
         wall = time.perf_counter() - start
-        out[name] = {**hashes(run), "wall_s": round(wall, 3)}
+        ds = build_dataset(model, run)
+        out[name] = {**hashes(run), "dataset": dataset_digest(ds), "wall_s": round(wall, 3)}
         print(f"{name:28s} {wall:8.2f} s  steps {run.counters.steps}", flush=True)
     a.output.parent.mkdir(parents=True, exist_ok=True)
     a.output.write_text(json.dumps(out, indent=1) + "\n")
@@ -72,7 +89,7 @@ def main() -> None:
         for name, h in out.items():
             if name not in ref:
                 continue
-            diff = [k for k in h if k != "wall_s" and ref[name].get(k) != h[k]]
+            diff = [k for k in h if k != "wall_s" and k in ref[name] and ref[name][k] != h[k]]
             print(f"{name:28s} {'same' if not diff else 'DIFFERS: ' + ', '.join(diff)}")
 
 

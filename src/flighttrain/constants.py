@@ -1,12 +1,12 @@
 """Physical constants shared by every model. SI units.
 
-Sources are named beside each value; MODEL.md section 10 collects them.
+Sources are named beside each value; docs/model.md collects them.
 """
 
-#: Universal gas constant [J/(kmol K)] (MODEL.md sec. 10; CODATA 8314.46).
+#: Universal gas constant [J/(kmol K)] (docs/model.md; CODATA 8314.46).
 R_UNIVERSAL = 8314.46
 
-#: Molar masses [kg/kmol] (MODEL.md sec. 10).
+#: Molar masses [kg/kmol] (docs/model.md).
 MOLAR_MASS = {
     "helium": 4.0026,
     "hydrogen": 2.016,
@@ -20,7 +20,7 @@ MOLAR_MASS = {
 
 
 def specific_gas_constant(molar_mass: float) -> float:
-    """Specific gas constant R = R0 / mu [J/(kg K)] (MODEL.md sec. 4).
+    """Specific gas constant R = R0 / mu [J/(kg K)] (docs/model.md).
 
     Parameters
     ----------

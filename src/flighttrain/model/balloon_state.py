@@ -20,9 +20,9 @@ from flighttrain.model.layout import (
     INFLATION_RADIUS,
 )
 from flighttrain.model.lookup import atmosphere, piecewise_linear
-from flighttrain.physics._jit import jit
 from flighttrain.physics.balloon import added_mass, gas_mass
 from flighttrain.physics.gas import gas_density, sphere_radius, sphere_volume
+from flighttrain.physics.jit import jit
 
 
 @jit

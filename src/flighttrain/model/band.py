@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flighttrain.model.layout import F2
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 class Band(NamedTuple):

@@ -1,6 +1,6 @@
 """Compile a validated scenario into the flat arrays of the numeric core.
 
-Topology (MODEL.md sec. 2): the train's bodies become nodes; a tether of n segments adds
+Topology (docs/model.md): the train's bodies become nodes; a tether of n segments adds
 n - 1 interior nodes. A segment's mass rho_l l0 is lumped half at each end: interior
 nodes carry one segment's mass, and the two end halves go to the bodies at the ends of
 the tether (for a balloon, to its envelope mass; for an anchor, nowhere).

@@ -1,4 +1,4 @@
-"""Force assembly and the right-hand side of the equations of motion (MODEL.md sec. 3-4).
+"""Force assembly and the right-hand side of the equations of motion (docs/model.md).
 
 Generalised speeds are the node velocities in N, so the mass matrix of the projection
 method (paper Eq. 2) is diagonal: M = diag(m_i) with the balloon's inertial mass
@@ -65,9 +65,9 @@ from flighttrain.model.parachute import attachment as chute_attachment
 from flighttrain.model.parachute import rates as chute_rates
 from flighttrain.model.wind_field import wind
 from flighttrain.physics import ripstitch as rip
-from flighttrain.physics._jit import jit
 from flighttrain.physics.aero import cylinder_normal_drag, quadratic_drag
 from flighttrain.physics.balloon import buoyancy, shedding_force_magnitude, shedding_frequency
+from flighttrain.physics.jit import jit
 from flighttrain.physics.tether import tension, tension_raw
 
 Vec3 = tuple[float, float, float]
@@ -189,7 +189,7 @@ def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
         speed = math.sqrt(vx * vx + vy * vy + vz * vz)
         sx = sy = sz = 0.0
         if speed > 0.0:
-            # axis component normal to the relative flow (MODEL.md sec. 4)
+            # axis component normal to the relative flow (docs/model.md)
             wx, wy, wz = vx / speed, vy / speed, vz / speed
             along = bal_f[b, B_AX] * wx + bal_f[b, B_AY] * wy + bal_f[b, B_AZ] * wz
             nx = bal_f[b, B_AX] - along * wx

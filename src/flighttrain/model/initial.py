@@ -283,7 +283,7 @@ def _part_tensions(
 def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
     """Tension [N] of each link (bottom to top) when the straight train, at its initial
     velocity, moves as one rigid body under its external forces (d'Alembert on the nodes
-    below each link; MODEL.md sec. 2): T_j = M_j a - F_j, with F_j and M_j the sum of the
+    below each link; docs/model.md): T_j = M_j a - F_j, with F_j and M_j the sum of the
     external force along the train's line u and of the inertial mass over nodes 0..j,
     and a = F / M over the whole train. An anchor holds the train still (a = 0): at the
     top, T_j = -F_j; at the bottom, T_j = the force along u on the nodes above link j.

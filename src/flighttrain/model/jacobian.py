@@ -33,7 +33,7 @@ from flighttrain.model.layout import (
 )
 from flighttrain.model.lookup import atmosphere
 from flighttrain.model.wind_field import wind
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 @jit

@@ -21,7 +21,7 @@ from flighttrain.model.layout import (
     A_RADIUS,
     A_T,
 )
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 def table_range(atm: NDArray[np.float64]) -> tuple[float, float]:

@@ -1,4 +1,4 @@
-"""The wind every aerodynamic force reads, W(t, z) (MODEL.md sec. 5), compiled.
+"""The wind every aerodynamic force reads, W(t, z) (docs/model.md), compiled.
 
 One flat array `wind_tab` packs three parts (built by `model.wind_setup.wind_table`;
 its header columns W_* are named in model.layout):
@@ -29,7 +29,7 @@ from flighttrain.model.layout import (
     W_PROFILE_COLS,
     W_TIME_COLS,
 )
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 def pack(

@@ -1,6 +1,6 @@
 """Build the flat wind table of `model.wind_field` from a scenario's `[wind]`.
 
-Everything stochastic is generated here, once, with its seed (MODEL.md sec. 5: never a
+Everything stochastic is generated here, once, with its seed (docs/model.md: never a
 random number inside the right-hand side); the core only interpolates.
 """
 

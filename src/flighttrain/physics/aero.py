@@ -1,8 +1,8 @@
-"""Aerodynamic drag laws (paper Sec. II.A; MODEL.md sec. 4)."""
+"""Aerodynamic drag laws (paper Sec. II.A; docs/model.md)."""
 
 import math
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 @jit

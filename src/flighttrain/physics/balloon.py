@@ -1,4 +1,4 @@
-"""Balloon forces and masses (paper Sec. II.A; MODEL.md sec. 4).
+"""Balloon forces and masses (paper Sec. II.A; docs/model.md).
 
 The balloon is a sphere of volume V filled with a fraction a of lift gas by volume, the
 rest ambient gas, both at ambient pressure and the gas temperature.
@@ -6,7 +6,7 @@ rest ambient gas, both at ambient pressure and the gas temperature.
 
 import math
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 @jit

@@ -1,8 +1,8 @@
-"""Ideal-gas relations for lift gas and ambient gas (MODEL.md sec. 4, paper Sec. II.A)."""
+"""Ideal-gas relations for lift gas and ambient gas (docs/model.md, paper Sec. II.A)."""
 
 import math
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 @jit

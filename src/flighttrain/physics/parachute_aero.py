@@ -1,5 +1,5 @@
 """Aerodynamic loads on a rigid, axisymmetric parachute vs angle of attack (paper Sec. II.A;
-MODEL.md sec. 4 and 10; docs/parachute.md).
+docs/model.md; docs/parachute.md).
 
 Body axes P = (p1, p2, p3), p3 from the suspension-line confluence point up to the canopy
 apex. v is the velocity of the aerodynamic reference point relative to the air, in P
@@ -42,7 +42,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 #: columns of one coefficient row in the flat table
 T_ALPHA = 0  #: angle of attack [rad]
@@ -65,8 +65,8 @@ def model_table(
     With C_N_alpha = C_D0 the resultant is a drag C_D0 along the relative flow at every
     alpha, so with C_m = 0 and the reference point at the mass centre the rigid parachute
     is the point-mass parachute of paper Sec. V.A. C_m_alpha < 0 trims at alpha = 0 and
-    makes alpha = 180 deg (inverted) unstable. An engineering model, not data: MODEL.md
-    sec. 10 found no public C_N(alpha), C_m(alpha) for a cross parachute.
+    makes alpha = 180 deg (inverted) unstable. An engineering model, not data: no public
+    C_N(alpha), C_m(alpha) table of a cross parachute was found (docs/parachute.md).
 
     drag_coefficient: C_D0 on the nominal area; normal_force_slope: C_N_alpha [1/rad];
     moment_slope: C_m_alpha [1/rad]; step_deg: grid spacing [deg] (180 / step an integer).

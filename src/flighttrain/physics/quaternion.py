@@ -1,4 +1,4 @@
-"""The one quaternion convention of flighttrain (MODEL.md sec. 1).
+"""The one quaternion convention of flighttrain (docs/model.md).
 
 A gondola attitude is a unit quaternion q = (q0, q1, q2, q3), **scalar first**, that
 rotates body (G) components into inertial (N) components: v_N = R(q) v_G. Products are
@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 Quat = tuple[float, float, float, float]
 

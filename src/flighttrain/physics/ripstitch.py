@@ -1,4 +1,4 @@
-"""Ripstitch shock absorber laws (paper Sec. III, Fig. 4b; MODEL.md sec. 4).
+"""Ripstitch shock absorber laws (paper Sec. III, Fig. 4b; docs/model.md).
 
 A ripstitch is a webbing folded and stitched with rows of thread. Pulled apart by the
 elongation dx = l - l0 between its two ends [m], it first loads elastically
@@ -21,7 +21,7 @@ Units: SI; every function returns (force [N], dF/d(dx) [N/m]).
 
 import math
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 @jit

@@ -1,8 +1,8 @@
-"""Unilateral viscoelastic tether segment (paper Sec. II.B, after Eq. 3; MODEL.md sec. 4)."""
+"""Unilateral viscoelastic tether segment (paper Sec. II.B, after Eq. 3; docs/model.md)."""
 
 import math
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 
 @jit
@@ -30,7 +30,7 @@ def tension(length: float, length_rate: float, l0: float, ea: float, damping: fl
 
 
 def damping_from_ratio(ratio: float, ea: float, l0: float, node_mass: float) -> float:
-    """Strain-rate damping C [N s] from a damping ratio zeta (MODEL.md sec. 10).
+    """Strain-rate damping C [N s] from a damping ratio zeta (docs/model.md).
 
     A segment is a spring k = EA/l0 [N/m] on a node of mass m [kg]; a dashpot c = 2 zeta
     sqrt(k m) [N s/m] gives that damping ratio, and C = c l0 because the force is

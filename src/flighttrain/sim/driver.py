@@ -195,7 +195,7 @@ def _anchor_velocities(model: Model, t: float, y: NDArray[np.float64]) -> None:
 
 def _renormalise(model: Model, y: NDArray[np.float64]) -> None:
     """Project the gondola's and the parachute's quaternions back onto |q| = 1 at a
-    restart (MODEL.md sec. 1)."""
+    restart (docs/model.md)."""
     if model.rigid:
         o = int(model.layout.node_offset[0]) + lay.RS_QUAT
         y[o : o + 4] /= np.linalg.norm(y[o : o + 4])

@@ -1,4 +1,4 @@
-"""Event functions located by the integrator's root finder (MODEL.md sec. 7).
+"""Event functions located by the integrator's root finder (docs/model.md).
 
 An event is a row of the record's event table (ev_i: kind, a, b; ev_v: its threshold)
 and a direction; `event_values` is compiled and fills g_k(t, y) for all rows. The
@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 
 from flighttrain.model.forces import link_geometry, link_tension, link_view
 from flighttrain.model.layout import EV_A, EV_B, EV_COLS, EV_KIND, L_L0, LI_LOWER, LI_UPPER, Core
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 
 #: g = z[a] - z[b]: node a comes down to (or b up to) the same altitude
 ALTITUDE_DIFFERENCE = 0

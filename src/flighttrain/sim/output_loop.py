@@ -9,7 +9,7 @@ CVodeGetCurrentTime; ARKODE's ARKodeEvolve and getters have the same ones).
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.physics._jit import jit
+from flighttrain.physics.jit import jit
 from flighttrain.sim import sundials as sd
 from flighttrain.sim.native import call_p_l, call_step
 

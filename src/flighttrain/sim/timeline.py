@@ -1,5 +1,5 @@
 """The flight sequence: timeline events that change the train while the run goes on
-(MODEL.md sec. 7; paper Sec. I, the six steps of the Mars deployment).
+(docs/model.md; paper Sec. I, the six steps of the Mars deployment).
 
 Each `TimelineEvent` of the scenario is armed once the event it comes `after` has fired
 and its `delay` has passed; it then fires at the first (or once all) of its conditions
@@ -40,7 +40,7 @@ _TAG = {
 
 
 def release_event(release: Release) -> TimelineEvent:
-    """The scenario's `release` section as the timeline event "release" (MODEL.md sec. 7)."""
+    """The scenario's `release` section as the timeline event "release" (docs/model.md)."""
     conds = []
     if release.on_altitude:
         conds.append(

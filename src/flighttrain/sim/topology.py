@@ -1,5 +1,5 @@
-"""What a run changes in the train's topology, and the roots that watch it (MODEL.md
-sec. 7; docs/deployment.md): which nodes are still joined to the main train, ground
+"""What a run changes in the train's topology, and the roots that watch it
+(docs/model.md; docs/deployment.md): which nodes are still joined to the main train, ground
 contact (the main train's stops the run; a released part's nodes land and stay), and
 recontact of a released parachute with the balloon.
 """

@@ -1,2 +1,2 @@
 """Wind: seeded Gauss-Markov turbulence series, their files, and fitting them to a
-measured record (paper Sec. IV, MODEL.md sec. 5; docs/wind.md)."""
+measured record (paper Sec. IV, docs/model.md; docs/wind.md)."""

@@ -1,5 +1,5 @@
 """Fitting a Gauss-Markov model to a measured wind record (paper Sec. IV, Eqs. 5-6;
-MODEL.md sec. 5; docs/wind.md).
+docs/model.md; docs/wind.md).
 
 For each axis of a uniformly sampled record v_i (N samples at interval dt):
 

@@ -1,5 +1,5 @@
-"""First-order Gauss-Markov (Ornstein-Uhlenbeck) wind turbulence (paper Sec. IV, MODEL.md
-sec. 5; docs/wind.md).
+"""First-order Gauss-Markov (Ornstein-Uhlenbeck) wind turbulence (paper Sec. IV;
+docs/wind.md).
 
 Per axis, dv/dt = -beta v + sigma sqrt(2 beta) w(t), w white with unit intensity, so
 v is stationary with standard deviation sigma [m/s] and autocorrelation
@@ -92,7 +92,7 @@ def grid(dt: float, duration: float) -> Array:
 def ar1_coefficients(beta_dt: Array, sigma: Array, method: Method) -> tuple[Array, Array]:
     """(a, b) of W_{k+1} = a W_k + b w_k for each axis: exact a = exp(-beta dt),
     b = sigma sqrt(1 - a^2); Euler a = 1 - beta dt, b = sigma sqrt(2 beta dt)
-    (MODEL.md sec. 5). beta dt dimensionless, sigma [m/s], b [m/s]."""
+    (docs/model.md). beta dt dimensionless, sigma [m/s], b [m/s]."""
     if method == "exact":
         a = np.exp(-beta_dt)
         return a, sigma * np.sqrt(-np.expm1(-2.0 * beta_dt))
@@ -118,7 +118,7 @@ def generate(
     seed: int,
     method: Method = "exact",
 ) -> WindSeries:
-    """A seeded Gauss-Markov wind series (paper Sec. IV; MODEL.md sec. 5).
+    """A seeded Gauss-Markov wind series (paper Sec. IV; docs/model.md).
 
     Parameters
     ----------
@@ -174,6 +174,6 @@ def generate(
             "duration_s": float(t[-1]),
             "seed": int(seed),
             "axes": list(AXES[: s.size]),
-            "reference": "first-order Gauss-Markov, paper Sec. IV / MODEL.md sec. 5",
+            "reference": "first-order Gauss-Markov, paper Sec. IV / docs/model.md",
         },
     )

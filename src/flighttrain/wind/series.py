@@ -1,7 +1,7 @@
 """A sampled wind series: the record type, its CSV and NetCDF files, and the checks a
 measured series must pass before it is fitted or replayed (docs/wind.md).
 
-A series is uniform in space (MODEL.md sec. 5): one velocity per axis of frame N
+A series is uniform in space (docs/model.md): one velocity per axis of frame N
 (x, y, z = n1, n2, n3; n3 up), 1 to 3 axes, always a prefix of (x, y, z), sampled at
 uniform, strictly increasing times. SI inside: t [s], u [m/s].
 """
