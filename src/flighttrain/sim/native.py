@@ -9,6 +9,7 @@ Python, checking every field against the dtype and dimension its annotation decl
 the same memory (no copy), typed from the same annotations, so the two cannot disagree.
 """
 
+import functools
 from typing import Any, NamedTuple, get_type_hints
 
 import numba
@@ -25,10 +26,13 @@ from flighttrain.model.layout import Kind
 #: words per field in a record table: address, then up to 2 dimensions
 RECORD_WORDS = 3
 _I64 = ir.IntType(64)
+#: the unused shape words of a field of each dimension
+_PAD = {d: (0,) * (RECORD_WORDS - 1 - d) for d in range(RECORD_WORDS)}
 _I8P = ir.IntType(8).as_pointer()
 
 
-def kinds(cls: type) -> list[Kind]:
+@functools.cache
+def kinds(cls: type) -> tuple[Kind, ...]:
     """The `Kind` of every field of the NamedTuple class `cls`, in field order."""
     hints = get_type_hints(cls, include_extras=True)
     out = []
@@ -39,7 +43,12 @@ def kinds(cls: type) -> list[Kind]:
         if meta[0].ndim > RECORD_WORDS - 1:
             raise TypeError(f"{cls.__name__}.{name}: {meta[0].ndim} dimensions, at most 2")
         out.append(meta[0])
-    return out
+    return tuple(out)
+
+
+@functools.cache
+def _dtypes(cls: type) -> tuple[np.dtype[Any], ...]:
+    return tuple(np.dtype(k.dtype) for k in kinds(cls))
 
 
 def _numba_types(cls: type) -> list[types.Array]:
@@ -50,18 +59,20 @@ def record_table(record: NamedTuple) -> NDArray[np.int64]:
     """The table that `read_record` reads `record` from. The record's arrays must outlive
     every use of the table (it holds their addresses, not them)."""
     cls = type(record)
-    table = np.zeros(RECORD_WORDS * len(record), dtype=np.int64)
-    for k, (name, a, kind) in enumerate(zip(cls._fields, record, kinds(cls), strict=True)):
-        ok = isinstance(a, np.ndarray) and a.dtype == np.dtype(kind.dtype) and a.ndim == kind.ndim
+    words: list[int] = []
+    for k, (a, kind, dtype) in enumerate(zip(record, kinds(cls), _dtypes(cls), strict=True)):
+        ok = isinstance(a, np.ndarray) and a.dtype == dtype and a.ndim == kind.ndim
         if not ok or not a.flags.c_contiguous:
+            name = cls._fields[k]
             got = f"{a.dtype} {a.ndim}-d" if isinstance(a, np.ndarray) else type(a).__name__
             raise TypeError(
                 f"{cls.__name__}.{name}: {got}, expected a C-contiguous {kind.dtype} "
                 f"{kind.ndim}-d array"
             )
-        table[RECORD_WORDS * k] = a.__array_interface__["data"][0]
-        table[RECORD_WORDS * k + 1 : RECORD_WORDS * k + 1 + a.ndim] = a.shape
-    return table
+        words.append(a.__array_interface__["data"][0])
+        words.extend(a.shape)
+        words.extend(_PAD[a.ndim])
+    return np.array(words, dtype=np.int64)
 
 
 def _read_record_typing(typingctx: Any, address: Any, cls: Any) -> Any:
