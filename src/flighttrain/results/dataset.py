@@ -1,5 +1,6 @@
 """The results dataset: the public names users' scripts read (see docs/results.md)."""
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -15,7 +16,9 @@ from flighttrain.model.build import Model
 from flighttrain.results import diagnostics as diag
 from flighttrain.results.deployment import deployment_checks
 from flighttrain.results.pointing import gondola_series
+from flighttrain.results.resolution import pointing_floor_arcsec
 from flighttrain.results.ripstitch import ripstitch_links, ripstitch_series
+from flighttrain.results.swing import dataset_suspensions, headline, swing_series
 from flighttrain.scenario.load import scenario_to_toml
 from flighttrain.sim.driver import Run
 
@@ -54,15 +57,61 @@ def _labels(dim: str, labels: list[str]) -> xr.Coordinates:
     return xr.Coordinates({dim: var}, indexes={dim: index})
 
 
+#: CF time units (a reference time is required): the run starts at this date. The model
+#: has no calendar; the date is a convention, and `load_result` reads times back as
+#: seconds from the start of the run
+TIME_UNITS = "seconds since 2000-01-01 00:00:00"
+_TIME_ATTRS = {
+    "units": TIME_UNITS,
+    "standard_name": "time",
+    "axis": "T",
+    "long_name": "time from the start of the run",
+}
+
+
+def load_result(path: str | Path) -> xr.Dataset:
+    """A saved result.nc with `time` in seconds from the start of the run, as
+    `flighttrain.simulate` returns it (xarray alone would decode it to dates from the
+    2000-01-01 reference)."""
+    return xr.load_dataset(path, decode_times=False)
+
+
+def node_kinds(model: Model) -> list[str]:
+    """Per node, bottom to top: the body's type (`point_mass`, `balloon`, ...), or
+    `tether` for a link's interior node."""
+    kinds = ["tether"] * model.n_nodes
+    for item in model.scenario.train:
+        if item.name in model.item_nodes and item.type not in ("tether", "ripstitch"):
+            kinds[model.node_index(item.name)] = item.type
+    return kinds
+
+
+def integrator_settings(model: Model) -> str:
+    """The integrator and the settings this run used, in words (the `integrator` attribute)."""
+    s = model.scenario.solver
+    step = f"max step {s.max_step:g} s" if s.max_step > 0.0 else "no max step"
+    return (
+        f"SUNDIALS CVODE BDF, max order {s.max_order}, band linear solver, analytic "
+        f"Jacobian; rtol {s.rtol:g}, atol {s.atol_position:g} m (positions), "
+        f"{s.atol_velocity:g} m s-1 (velocities), {s.atol_angle:g} rad (gondola and "
+        f"parachute angles and rates); {step}; restart at jumps "
+        f"{'on' if s.restart_at_jumps else 'off'}; output {s.output_rate:g} Hz"
+    )
+
+
 def build_dataset(model: Model, run: Run) -> xr.Dataset:
     """Assemble the xarray Dataset of a run: states, tensions, angles, events, metadata."""
     t, y = run.t, run.y
-    angle, planar = diag.swing_angles(model, y)
     tensions = diag.link_tensions(model, y, run.link_active, run.link_state)
     names = [e.name for e in run.events]
-    top = diag.swing_top_node(model)
-    time, time_index = _dimension("time", t, {"units": "s", "long_name": "time"})
-    axis, axis_index = _dimension("axis", np.array(["x", "y", "z"]), {})
+    time, time_index = _dimension("time", t, dict(_TIME_ATTRS))
+    axis, axis_index = _dimension("axis", np.array(["x", "y", "z"]), {"long_name": "axis of N"})
+    node_coord, node_index = _dimension(
+        "node", np.array(model.node_names, dtype=str), {"long_name": "node, bottom to top"}
+    )
+    link_coord, link_index = _dimension(
+        "link", np.array(model.link_names, dtype=str), {"long_name": "link[segment]"}
+    )
     ds = xr.Dataset(
         data_vars={
             "node_position": _var(
@@ -80,12 +129,6 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "link_tension": _var(("time", "link"), tensions, "N", "tether segment tension"),
             "link_active": _var(
                 ("time", "link"), run.link_active.astype(np.int8), "1", "1 if the link is connected"
-            ),
-            "swing_angle_deg": _var(
-                ("time",), angle, "degree", "angle of the gondola-balloon line from the vertical"
-            ),
-            "swing_angle_xz_deg": _var(
-                ("time",), planar, "degree", "signed gondola swing angle in the x-z plane"
             ),
             "link_lower_node": _var(
                 ("link",), model.link_i[:, 0].astype(np.int32), "1", "index of the lower end node"
@@ -111,16 +154,20 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
         coords=xr.Coordinates(
             {
                 "time": time,
-                "node_name": _var(
-                    ("node",), np.array(model.node_names, dtype=str), "1", "node, bottom to top"
-                ),
+                "node": node_coord,
+                "node_name": _label(model.node_names, "node", "node, bottom to top"),
+                "node_kind": _label(node_kinds(model), "node", "body type, or tether"),
                 "axis": axis,
-                "link_name": _var(
-                    ("link",), np.array(model.link_names, dtype=str), "1", "link[segment]"
-                ),
-                "event_name": _var(("event",), np.array(names, dtype=str), "1", "event"),
+                "link": link_coord,
+                "link_name": _label(model.link_names, "link", "link[segment]"),
+                "event_name": _label(names, "event", "event"),
             },
-            indexes={"time": time_index, "axis": axis_index},
+            indexes={
+                "time": time_index,
+                "axis": axis_index,
+                "node": node_index,
+                "link": link_index,
+            },
         ),
         attrs={
             "title": f"flighttrain run of {model.scenario.name}",
@@ -132,12 +179,15 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "steps": run.counters.steps,
             "rhs_evaluations": run.counters.rhs_evaluations,
             "jacobian_evaluations": run.counters.jacobian_evaluations,
-            "integrator": "CVODE BDF (max order 2), band linear solver, analytic Jacobian",
+            "integrator": integrator_settings(model),
             "ground_altitude_m": model.scenario.ground_altitude,
             "Conventions": "CF-1.8",
+            "history": f"written by flighttrain {__version__}",
+            "source": "flighttrain multibody simulation",
         },
     )
-    ds.swing_angle_deg.attrs["line_nodes"] = np.array([0, top], dtype=np.int32)
+    ds.time.encoding["_FillValue"] = None  # CF: no fill value on a coordinate
+    _add_swing(ds)
     for label, node in _wind_points(model):
         ds[f"wind_{label}"] = _var(
             ("time", "axis"),
@@ -154,6 +204,45 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
     if ripstitch_links(model):
         _add_ripstitch(ds, model, run, tensions)
     return ds
+
+
+def _label(values: list[str], dim: str, long_name: str) -> xr.Variable:
+    """A coordinate of string labels along `dim` (no units: they are names)."""
+    return _variable((dim,), np.array(values, dtype=str), {"long_name": long_name})
+
+
+def _add_swing(ds: xr.Dataset) -> None:
+    """Swing of every body about its support (results/swing.py), and the headline
+    body's as `swing_angle_deg` and `swing_angle_xz_deg`."""
+    pos, vel = ds.node_position.values, ds.node_velocity.values
+    active = ds.link_active.values.astype(bool)
+    ground = float(ds.attrs["ground_altitude_m"])
+    sus = dataset_suspensions(ds)
+    series = [swing_series(pos, vel, active, ground, s) for s in sus]
+    n = ds.sizes["time"]
+    if sus:
+        ds.coords.update(_labels("body", [s.body for s in sus]))
+        ds.coords["swing_support"] = _label([s.support for s in sus], "body", "support body")
+        ds["swing_deg"] = _var(
+            ("time", "body"),
+            np.stack([a for a, _ in series], axis=1),
+            "degree",
+            "angle of the body-support line from the upward vertical; NaN when detached",
+        )
+    name = headline(ds)
+    k = [s.body for s in sus].index(name) if name is not None else None
+    angle = series[k][0] if k is not None else np.full(n, np.nan)
+    planar = series[k][1] if k is not None else np.full(n, np.nan)
+    ds["swing_angle_deg"] = _var(
+        ("time",), angle, "degree", "swing of the headline body about its support (0-180)"
+    )
+    ds["swing_angle_xz_deg"] = _var(
+        ("time",), planar, "degree", "the same, signed, in the x-z plane (+: body toward +x)"
+    )
+    if k is not None:
+        for v in ("swing_angle_deg", "swing_angle_xz_deg"):
+            ds[v].attrs["body"] = sus[k].body
+            ds[v].attrs["support"] = sus[k].support
 
 
 def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
@@ -258,6 +347,14 @@ def _add_gondola(ds: xr.Dataset, model: Model, run: Run) -> None:
     ds["gimbal_torque_commanded"] = _var(
         ("time", "gimbal"), g.gimbal_torque_commanded, "N m", "gimbal torque before the limit"
     )
+    solver = model.scenario.solver
+    gimbal_max = float(np.abs(g.gimbal_angle).max(axis=0).sum()) if len(run.t) else 0.0
+    ds.pointing_error_arcsec.attrs["resolution_floor_arcsec"] = pointing_floor_arcsec(
+        solver.rtol, solver.atol_angle, gimbal_max
+    )
+    control = model.scenario.control
+    ds.attrs["control_mode"] = control.mode if control is not None else "none"
+    ds.attrs["control_estimator"] = control.estimator.kind if control is not None else "none"
     gusts = model.scenario.wind.gusts
     if gusts:
         ds.attrs["disturbance_end_s"] = max(g.start + g.duration for g in gusts)

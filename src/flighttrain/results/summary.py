@@ -1,35 +1,67 @@
-"""The short summary of a run (what `flighttrain run` prints), computed from its dataset."""
+"""The summary of a run (what `flighttrain run` and `flighttrain summary` print),
+computed from its dataset alone, so a saved result.nc gives the same summary.
+
+    from flighttrain.results.summary import summarize
+    print(summarize(ds))
+
+Swing numbers follow the one definition of `flighttrain.results.swing`; the pointing
+error is printed beside the solver's resolution floor (`flighttrain.results.resolution`)
+and compared with the paper only above it.
+"""
 
 from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
+from flighttrain.results.swing import SwingStats, headline, window_stats
+
+#: the paper's bound on the post-gust pointing error (Sec. V.B, Fig. 9a) [arcsec]
+PAPER_POST_GUST_ARCSEC = 0.5
+
 
 @dataclass(frozen=True)
 class Summary:
-    """Headline numbers of a descent-type run."""
+    """Headline numbers of a run."""
 
     status: str
     message: str
     events: list[tuple[str, float]]
     peak_tension: dict[str, tuple[float, float]]  #: tether -> (peak [N], time [s])
-    max_swing_deg: float
-    #: amplitude over the last quarter of the run: the largest angle between the
-    #: gondola-balloon line and its mean direction there (a steady lean is not swing)
-    residual_swing_deg: float
-    residual_window: tuple[float, float]
+    #: swing of every body that can swing, over the whole run (results/swing.py)
+    swing: list[SwingStats]
+    #: the body of the headline numbers below (None: no body swings)
+    headline_body: str | None
+    max_swing_deg: float  #: of the headline body; NaN without one
+    residual_swing_deg: float  #: of the headline body, never above max_swing_deg
+    residual_window: tuple[float, float]  #: [s]
+    past_horizontal: list[str]  #: bodies whose swing went above 90 deg
     wall_time_s: float
     steps: int
     #: rigid gondola with a camera: peak pointing error, its peak after the last gust
-    #: has ended [arcsec], peak tension in the first link above the gondola [N]
-    pointing: dict[str, float] | None = None
-    #: a run with a timeline: phases (name, start [s]) and the deployment checks
+    #: has ended [arcsec], the solver's resolution floor [arcsec], the estimator, peak
+    #: tension in the first link above the gondola [N], wheel use
+    pointing: dict[str, float | str] | None = None
+    #: a run with a timeline: phases (name, start [s]), the swing per phase, and the
+    #: deployment checks
     phases: list[tuple[str, float]] | None = None
+    phase_swing: dict[str, list[SwingStats]] | None = None
     deployment: dict[str, float] | None = None
 
+    def __str__(self) -> str:
+        return format_summary(self)
 
-def _pointing(ds: xr.Dataset) -> dict[str, float] | None:
+
+def _seconds(ds: xr.Dataset) -> xr.Dataset:
+    """`ds` with time in seconds from the start of the run, also when xarray decoded a
+    saved file's times to dates."""
+    if ds.time.dtype.kind != "M":
+        return ds
+    t = (ds.time.values - np.datetime64("2000-01-01T00:00:00")) / np.timedelta64(1, "s")
+    return ds.assign_coords(time=("time", t.astype(float), {"units": "s"}))
+
+
+def _pointing(ds: xr.Dataset) -> dict[str, float | str] | None:
     if "pointing_error_arcsec" not in ds:
         return None
     t = ds.time.values
@@ -43,6 +75,10 @@ def _pointing(ds: xr.Dataset) -> dict[str, float] | None:
         "peak_error_arcsec": float(err.max()),
         "post_gust_error_arcsec": float(err[late].max()) if late.any() else float("nan"),
         "post_gust_from_s": after,
+        "floor_arcsec": float(
+            ds.pointing_error_arcsec.attrs.get("resolution_floor_arcsec", float("nan"))
+        ),
+        "estimator": str(ds.attrs.get("control_estimator", "ideal")),
         "first_link_peak_tension_N": float(first.max()),
         "first_link_peak_time_s": float(t[int(np.argmax(first))]),
         "wheel_limited_fraction": float(np.mean(np.any(cmd > app * (1 + 1e-9) + 1e-12, axis=1))),
@@ -50,8 +86,7 @@ def _pointing(ds: xr.Dataset) -> dict[str, float] | None:
     }
 
 
-def summarize(ds: xr.Dataset) -> Summary:
-    """Event times, peak tension per tether, maximum and residual swing of a run."""
+def _peak_tensions(ds: xr.Dataset) -> dict[str, tuple[float, float]]:
     t = ds.time.values
     names = [str(n) for n in ds.link_name.values]
     groups = list(dict.fromkeys(n.split("[")[0] for n in names))
@@ -61,41 +96,50 @@ def summarize(ds: xr.Dataset) -> Summary:
         ten = ds.link_tension.values[:, idx].max(axis=1)
         k = int(np.argmax(ten))
         peaks[g] = (float(ten[k]), float(t[k]))
-    swing = ds.swing_angle_deg.values
-    t0 = t[0] + 0.75 * (t[-1] - t[0])
-    late = t >= t0
-    lo, hi = (int(n) for n in ds.swing_angle_deg.attrs["line_nodes"])
-    line = ds.node_position.values[late, hi] - ds.node_position.values[late, lo]
-    line /= np.linalg.norm(line, axis=-1, keepdims=True)
-    mean = line.mean(axis=0)
-    mean /= np.linalg.norm(mean)
-    about_mean = np.degrees(np.arctan2(np.linalg.norm(np.cross(line, mean), axis=-1), line @ mean))
+    return peaks
+
+
+def _phase_windows(ds: xr.Dataset) -> list[tuple[str, float, float]]:
+    starts = [float(v) for v in ds.phase_start.values]
+    ends = [*starts[1:], float(ds.time.values[-1])]
+    return [(str(p), a, b) for p, a, b in zip(ds.phase.values, starts, ends, strict=True)]
+
+
+def summarize(ds: xr.Dataset) -> Summary:
+    """Events, peak tension per tether, swing per body (and per phase), pointing error
+    with its resolution floor, deployment checks: the summary of a run's dataset."""
+    ds = _seconds(ds)
+    t = ds.time.values
+    swing = window_stats(ds, float(t[0]), float(t[-1]))
+    name = headline(ds)
+    head = next((s for s in swing if s.body == name), None)
+    nan = float("nan")
     events = [
         (str(n), float(tv))
         for n, tv in zip(ds.event_name.values, ds.event_time.values, strict=True)
     ]
+    timeline = "phase" in ds.coords
     return Summary(
         status=str(ds.attrs.get("status", "")),
         message=str(ds.attrs.get("message", "")),
         events=events,
-        peak_tension=peaks,
-        max_swing_deg=float(np.nanmax(swing)),
-        residual_swing_deg=float(np.nanmax(about_mean)),
-        residual_window=(float(t0), float(t[-1])),
+        peak_tension=_peak_tensions(ds),
+        swing=swing,
+        headline_body=name,
+        max_swing_deg=head.max_deg if head else nan,
+        residual_swing_deg=head.residual_deg if head else nan,
+        residual_window=(head.residual_from_s, head.attached_until_s) if head else (nan, nan),
+        past_horizontal=[s.body for s in swing if s.past_horizontal],
         wall_time_s=float(ds.attrs.get("wall_time_s", 0.0)),
         steps=int(ds.attrs.get("steps", 0)),
         pointing=_pointing(ds),
-        phases=(
-            [
-                (str(p), float(t0))
-                for p, t0 in zip(ds.phase.values, ds.phase_start.values, strict=True)
-            ]
-            if "phase" in ds.coords
-            else None
+        phases=[(p, a) for p, a, _ in _phase_windows(ds)] if timeline else None,
+        phase_swing=(
+            {p: window_stats(ds, a, b) for p, a, b in _phase_windows(ds)} if timeline else None
         ),
         deployment=(
             {k: float(v) for k, v in ds.attrs.items() if k.endswith(_DEPLOYMENT_KEYS)}
-            if "phase" in ds.coords
+            if timeline
             else None
         ),
     )
@@ -114,9 +158,7 @@ _DEPLOYMENT_KEYS = (
 
 def _format_deployment(s: Summary) -> list[str]:
     lines = []
-    assert s.phases is not None and s.deployment is not None
-    for name, t0 in s.phases:
-        lines.append(f"phase {name:<24} from t = {t0:9.3f} s")
+    assert s.deployment is not None
     d = s.deployment
     for k, v in d.items():
         if k.endswith("_altitude_agl_m"):
@@ -138,6 +180,53 @@ def _format_deployment(s: Summary) -> list[str]:
     return lines
 
 
+def _swing_row(s: SwingStats) -> str:
+    if not np.isfinite(s.max_deg):
+        return f"  {s.body:<18} {'-':>8} {'-':>9}   not attached"
+    flag = "  PAST HORIZONTAL" if s.past_horizontal else ""
+    return (
+        f"  {s.body:<18} {s.max_deg:8.2f} {s.residual_deg:9.2f}   "
+        f"about {s.support}, max at t = {s.max_time_s:.1f} s, residual over "
+        f"{s.residual_from_s:.0f}-{s.attached_until_s:.0f} s{flag}"
+    )
+
+
+def _format_swing(rows: list[SwingStats], title: str) -> list[str]:
+    if not rows:
+        return []
+    return [f"{title:<20} {'max':>8} {'residual':>9}   [deg]", *map(_swing_row, rows)]
+
+
+def _format_pointing(p: dict[str, float | str]) -> list[str]:
+    post, floor = float(p["post_gust_error_arcsec"]), float(p["floor_arcsec"])
+    sensing = "ideal sensing" if p["estimator"] == "ideal" else "gyro + star tracker"
+    lines = [
+        f"peak pointing error      {float(p['peak_error_arcsec']):8.3g} arcsec",
+        f"post-gust pointing error {post:8.3g} arcsec (peak after t = "
+        f"{float(p['post_gust_from_s']):.2f} s; {sensing}; solver floor {floor:.2g} arcsec)",
+    ]
+    if np.isfinite(floor) and post < floor:
+        lines.append(
+            "  below the solver's resolution floor: not resolved, and not comparable with "
+            f"the paper's {PAPER_POST_GUST_ARCSEC} arcsec"
+        )
+    elif p["estimator"] == "ideal":
+        lines.append(
+            "  with ideal sensing: the controller's error alone; the paper's "
+            f"{PAPER_POST_GUST_ARCSEC} arcsec includes sensing"
+        )
+    else:
+        within = "within" if post <= PAPER_POST_GUST_ARCSEC else "above"
+        lines.append(f"  {within} the paper's bound of {PAPER_POST_GUST_ARCSEC} arcsec")
+    lines += [
+        f"first link above gondola {float(p['first_link_peak_tension_N']):8.2f} N peak "
+        f"at t = {float(p['first_link_peak_time_s']):.2f} s (sampled)",
+        f"wheels: max speed {float(p['max_wheel_speed_rad_s']):.1f} rad/s, torque-limited "
+        f"{100 * float(p['wheel_limited_fraction']):.1f} % of samples",
+    ]
+    return lines
+
+
 def format_summary(s: Summary) -> str:
     """Plain-text lines for the terminal."""
     lines = [f"status: {s.status} ({s.message})"]
@@ -145,28 +234,19 @@ def format_summary(s: Summary) -> str:
         lines.append(f"event {name:<18} t = {tv:9.4f} s")
     for g, (peak, tp) in s.peak_tension.items():
         lines.append(f"peak tension {g:<12} {peak:12.2f} N at t = {tp:.2f} s (sampled)")
-    lines.append(f"max swing               {s.max_swing_deg:8.2f} deg")
-    lo, hi = s.residual_window
-    lines.append(
-        f"residual swing          {s.residual_swing_deg:8.2f} deg "
-        f"(amplitude about the mean line, {lo:.0f}-{hi:.0f} s)"
-    )
+    lines += _format_swing(s.swing, "swing (whole run)")
+    if s.headline_body is None:
+        lines.append("swing: no body hangs from a support")
+    for body in s.past_horizontal:
+        lines.append(f"warning: {body} went past horizontal (above its support)")
+    if s.phases is not None and s.phase_swing is not None:
+        for name, t0 in s.phases:
+            lines.append(f"phase {name:<24} from t = {t0:9.3f} s")
+            attached = [r for r in s.phase_swing[name] if np.isfinite(r.max_deg)]
+            lines += ["  " + ln for ln in _format_swing(attached, "swing")]
     if s.pointing is not None:
-        p = s.pointing
-        lines.append(f"peak pointing error      {p['peak_error_arcsec']:8.3g} arcsec")
-        lines.append(
-            f"post-gust pointing error {p['post_gust_error_arcsec']:8.3g} arcsec "
-            f"(peak after t = {p['post_gust_from_s']:.2f} s; the paper: within 0.5)"
-        )
-        lines.append(
-            f"first link above gondola {p['first_link_peak_tension_N']:8.2f} N peak "
-            f"at t = {p['first_link_peak_time_s']:.2f} s (sampled)"
-        )
-        lines.append(
-            f"wheels: max speed {p['max_wheel_speed_rad_s']:.1f} rad/s, torque-limited "
-            f"{100 * p['wheel_limited_fraction']:.1f} % of samples"
-        )
-    if s.phases is not None:
+        lines += _format_pointing(s.pointing)
+    if s.deployment is not None:
         lines.extend(_format_deployment(s))
     lines.append(f"wall time {s.wall_time_s:.2f} s, {s.steps} steps")
     return "\n".join(lines)
