@@ -1,6 +1,6 @@
-"""Figures of a flight sequence (paper Sec. I; results/deployment.py): altitude with the
-phases shaded, tensions with the events marked, and the train in the x-z plane at the
-start of each phase."""
+"""Figures of a flight sequence (paper Sec. I; results/deployment.py): the whole flight's
+altitudes with the phases shaded, the deployment sequence itself on its own time axis
+(altitudes and tensions, events named), and the train at the start of each phase."""
 
 from pathlib import Path
 
@@ -10,82 +10,89 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
+from matplotlib.patches import Patch
 
-from flighttrain.plots.common import save_figure
-from flighttrain.plots.descent import _group_max, _link_ends, _link_groups
+from flighttrain.plots.common import group_max, link_groups, mark_events, save_figure
+from flighttrain.plots.train import train_panels
+
+#: time after the sequence's last event that its own axis still shows [fraction]
+SEQUENCE_MARGIN = 0.15
 
 
-def _shade_phases(ax: plt.Axes, ds: xr.Dataset, label: bool) -> None:
+def sequence_window(ds: xr.Dataset) -> tuple[float, float]:
+    """The interval of the deployment sequence [s]: from the start to its last timeline
+    event (`sequence_duration_s`) plus SEQUENCE_MARGIN of that, within the run."""
+    t = ds.time.values
+    end = float(ds.attrs.get("sequence_duration_s", t[-1]))
+    if not np.isfinite(end) or end <= t[0]:
+        end = float(t[-1])
+    return float(t[0]), min(float(t[-1]), end + SEQUENCE_MARGIN * (end - float(t[0])))
+
+
+def _shade_phases(ax: plt.Axes, ds: xr.Dataset) -> list[Patch]:
     starts = [float(v) for v in ds.phase_start.values]
     ends = [*starts[1:], float(ds.time.values[-1])]
+    handles = []
     for k, (name, a, b) in enumerate(zip(ds.phase.values, starts, ends, strict=True)):
         ax.axvspan(a, b, color=f"C{k % 10}", alpha=0.12, lw=0)
-        if label:
-            ax.text(a, 1.0, f" {name}", transform=ax.get_xaxis_transform(), rotation=90,
-                    va="top", ha="left", fontsize=7)  # fmt: skip
+        handles.append(Patch(color=f"C{k % 10}", alpha=0.3, label=str(name)))
+    return handles
 
 
-def _mark_events(ax: plt.Axes, ds: xr.Dataset) -> None:
-    for name, t in zip(ds.event_name.values, ds.event_time.values, strict=True):
-        n = str(name)
-        if n.endswith("_armed") or n.startswith("ripstitch_") or n == "landed":
-            continue
-        ax.axvline(float(t), color="k", lw=0.7, ls=":")
+def _bodies(ds: xr.Dataset) -> list[tuple[int, str]]:
+    return [
+        (k, str(n))
+        for k, (n, kind) in enumerate(zip(ds.node_name.values, ds.node_kind.values, strict=True))
+        if str(kind) != "tether"
+    ]
 
 
 def sequence(ds: xr.Dataset, path: Path) -> Path:
-    """Altitude of each body with the phases shaded; peak tension of each link vs time."""
-    groups = _link_groups(ds)
-    ratios = [3] + [1] * len(groups)
-    fig, axes = plt.subplots(
-        1 + len(groups), 1, figsize=(8, 2.6 + 1.5 * len(groups)), sharex=True,
-        gridspec_kw={"height_ratios": ratios},
-    )  # fmt: skip
+    """(a) altitude of each body over the whole flight, phases shaded and named; (b) the
+    same over the deployment sequence, and (c...) the peak tension of each link there,
+    with the events marked and named."""
+    groups = link_groups(ds)
+    n = 2 + len(groups)
+    fig = plt.figure(figsize=(8.5, 2.4 * 2 + 1.3 * len(groups) + 0.8))
+    grid = fig.add_gridspec(n, 1, height_ratios=[2.2, 2.2] + [1.0] * len(groups))
+    whole = fig.add_subplot(grid[0])
+    zoom = [fig.add_subplot(grid[1])]
+    zoom += [fig.add_subplot(grid[i], sharex=zoom[0]) for i in range(2, n)]
     t = ds.time.values
-    names = [str(n) for n in ds.node_name.values]
-    bodies = [k for k, n in enumerate(names) if "[" not in n]
     ground = float(ds.attrs.get("ground_altitude_m", 0.0))
-    for k in bodies:
-        axes[0].plot(t, (ds.node_position.values[:, k, 2] - ground) / 1e3, label=names[k], lw=1)
-    axes[0].set_ylabel("altitude above ground [km]")
-    axes[0].legend(fontsize=7, loc="upper right")
-    for ax, g in zip(axes[1:], groups, strict=True):
-        ax.plot(t, _group_max(ds, g).values, lw=0.8)
+    t0, t1 = sequence_window(ds)
+    inside = (t >= t0) & (t <= t1)
+    for c, (k, name) in enumerate(_bodies(ds)):
+        z = (ds.node_position.values[:, k, 2] - ground) / 1e3
+        whole.plot(t, z, lw=1, color=f"C{c % 10}", label=name)
+        zoom[0].plot(t[inside], z[inside], lw=1, color=f"C{c % 10}")
+    phases = _shade_phases(whole, ds)
+    whole.axvspan(t0, t1, fc="none", ec="k", lw=0.8, ls=":")
+    whole.set_ylabel("altitude above\nground [km]", fontsize=8)
+    whole.set_xlabel("time [s]", fontsize=8)
+    whole.set_xlim(t[0], t[-1])
+    whole.set_title("a) the whole flight (dotted box: the sequence below)", fontsize=9, loc="left")
+    bodies = whole.get_legend_handles_labels()[0]
+    whole.legend(handles=bodies + phases, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    zoom[0].set_ylabel("altitude above\nground [km]", fontsize=8)
+    zoom[0].set_title("b) the deployment sequence", fontsize=9, loc="left")
+    for ax, g in zip(zoom[1:], groups, strict=True):
+        ax.plot(t[inside], group_max(ds, g).values[inside], lw=0.8)
         ax.set_ylabel(f"{g} [N]", fontsize=8)
-    for k, ax in enumerate(axes):
-        _shade_phases(ax, ds, label=k == 0)
-        _mark_events(ax, ds)
+    mark_events(zoom, ds, t0, t1)
+    zoom[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    for ax in [whole, *zoom]:
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time [s]")
+        ax.tick_params(labelsize=7)
+    zoom[0].set_xlim(t0, t1)
+    zoom[-1].set_xlabel("time [s]", fontsize=8)
     return save_figure(fig, path, ds)
 
 
 def phase_snapshots(ds: xr.Dataset, path: Path) -> Path:
-    """The train in the x-z plane (relative to the balloon) just after each phase starts
-    and at the end (cut links are not drawn)."""
-    t = ds.time.values
-    times = [float(v) for v in ds.phase_start.values] + [float(t[-1])]
+    """The attached train in the x-z plane just after each phase starts and at the end,
+    on one scale (bodies to scale, released parts faint)."""
+    times = [float(v) for v in ds.phase_start.values] + [float(ds.time.values[-1])]
     titles = [str(p) for p in ds.phase.values] + ["end"]
-    fig, axes = plt.subplots(1, len(times), figsize=(1.9 * len(times), 4.2))
-    pos = ds.node_position.values
-    active = ds.link_active.values.astype(bool)
-    names = [str(n) for n in ds.node_name.values]
-    ref_node = names.index("balloon") if "balloon" in names else len(names) - 1
-    for ax, tk, title in zip(np.atleast_1d(axes), times, titles, strict=True):
-        k = min(int(np.searchsorted(t, tk + 1e-9)), len(t) - 1)
-        ref = pos[k, ref_node]
-        for j, (a, b) in enumerate(_link_ends(ds)):
-            if active[k, j]:
-                ax.plot(pos[k, [a, b], 0] - ref[0], pos[k, [a, b], 2] - ref[2], "k-", lw=0.8)
-        ax.plot(pos[k, :, 0] - ref[0], pos[k, :, 2] - ref[2], ".", ms=3)
-        r = float(ds.balloon_radius.values[k])
-        if np.isfinite(r) and r > 0:
-            ax.add_patch(plt.Circle((0.0, 0.0), r, fill=False, color="C0", lw=0.8))
-        ax.set_title(f"{title}\nt = {t[k]:.0f} s", fontsize=7)
-        ax.set_xlim(-40, 40)
-        ax.set_ylim(-40, 40)
-        ax.set_aspect("equal")
-        ax.tick_params(labelsize=6)
-        ax.set_xlabel("x [m]", fontsize=7)
-    np.atleast_1d(axes)[0].set_ylabel("z - z_balloon [m]", fontsize=7)
-    return save_figure(fig, path)
+    fig = train_panels(ds, times, titles, after=True)
+    return save_figure(fig, path, ds, rect=(0, 0.07, 1, 1))
