@@ -18,6 +18,8 @@ import pandas as pd
 from numpy.typing import NDArray
 from scipy.stats import spearmanr
 
+from flighttrain.results.swing import HORIZONTAL_DEG
+
 #: the metrics a report shows, when present in the table (per-link ones by prefix)
 HEADLINE = (
     "max_swing_deg",
@@ -47,9 +49,13 @@ def completed(table: pd.DataFrame) -> pd.DataFrame:
 
 def flagged(table: pd.DataFrame) -> pd.Series:
     """Cases with a failure flag other than the integration failure (that one is the
-    status): over strength, slack-snap, recontact, controller saturation."""
+    status): over strength, slack-snap, recontact, controller saturation; and a swing
+    past horizontal (max_swing_deg above 90: the body went over its support)."""
     cols = [c for c in table.columns if c.startswith("flag_") and c != "flag_integration_failure"]
-    return table[cols].any(axis=1) if cols else pd.Series(False, index=table.index)
+    out = table[cols].any(axis=1) if cols else pd.Series(False, index=table.index)
+    if "max_swing_deg" in table:
+        out = out | (pd.to_numeric(table["max_swing_deg"], errors="coerce") > HORIZONTAL_DEG)
+    return out
 
 
 def percentiles(table: pd.DataFrame, metric: str) -> dict[int, float]:

@@ -1,10 +1,11 @@
 """The `flighttrain sweep` commands (docs/sweep.md):
 
-    flighttrain sweep FILE -o DIR [--workers N | --scheduler ADDRESS | --serial]
-                                  [--retry-failed] [--netcdf] [--quiet]
-    flighttrain sweep report DIR [-o OUT]
+    flighttrain sweep run FILE -o DIR [--workers N | --scheduler ADDRESS | --serial]
+                                      [--retry-failed] [--netcdf] [--quiet]
+    flighttrain sweep report DIR [-o OUT] [--quiet]
 
-`flighttrain.cli` registers them with `add_sweep_commands(sub)`. Bad input raises
+`flighttrain sweep FILE ...` is short for `flighttrain sweep run FILE ...`
+(`sweep_argv`). `flighttrain.cli` registers them with `add_sweep_commands(sub)`. Bad input raises
 SweepError (a ScenarioError: the CLI prints one line and exits 2). Exit code 1 when a
 case failed or ended incomplete, 0 when every case completed. Dask, pandas and
 matplotlib are imported by the handlers, not here.
@@ -97,8 +98,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _cmd_report(args: argparse.Namespace) -> int:
     from flighttrain.sweep.report import write_report
 
-    if args.dir is None:
-        raise SweepError("sweep report: needs the sweep directory DIR")
     out = Path(args.output) if args.output else Path(args.dir) / "report"
     files = write_report(Path(args.dir), out)
     if not args.quiet:
@@ -107,31 +106,48 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
-def _dispatch(args: argparse.Namespace) -> int:
-    # `sweep report DIR` and `sweep FILE` share one parser: the word "report" (not a
-    # file of that name) selects the report
-    if args.target == "report" and not Path("report").is_file():
-        return _cmd_report(args)
-    if args.dir is not None:
-        raise SweepError(f"sweep: unexpected argument {args.dir!r}")
-    return _cmd_run(args)
+#: the words after `sweep` that name a subcommand; anything else is a FILE to run
+_SUBCOMMANDS = ("run", "report", "-h", "--help")
+
+
+def sweep_argv(argv: list[str]) -> list[str]:
+    """`sweep FILE ...` spelled as `sweep run FILE ...` (the short form stays valid)."""
+    if len(argv) >= 2 and argv[0] == "sweep" and argv[1] not in _SUBCOMMANDS:
+        return ["sweep", "run", *argv[1:]]
+    return argv
 
 
 def add_sweep_commands(sub: Any) -> None:
-    """Register `sweep` on the CLI's subparsers object `sub`."""
+    """Register `sweep run` and `sweep report` on the CLI's subparsers object `sub`."""
     s = sub.add_parser(
         "sweep",
-        help="run a parameter sweep or Monte Carlo (or `sweep report DIR`)",
-        usage="flighttrain sweep FILE -o DIR [options] | flighttrain sweep report DIR [-o OUT]",
-        description=__doc__.split("\n\n")[0] if __doc__ else None,
+        help="run a parameter sweep or Monte Carlo, or report on one",
+        description="Run a sweep (`sweep run FILE -o DIR`, or `sweep FILE -o DIR`) or "
+        "write its report (`sweep report DIR`). See docs/sweep.md.",
     )
-    s.add_argument("target", metavar="FILE", help="sweep TOML file or preset, or `report`")
-    s.add_argument("dir", nargs="?", metavar="DIR", help=argparse.SUPPRESS)
-    s.add_argument("-o", "--output", help="sweep directory (report: its figure folder)")
-    s.add_argument("--workers", type=int, help="local Dask worker processes (default: cores)")
-    s.add_argument("--scheduler", metavar="ADDRESS", help="use this existing Dask cluster")
-    s.add_argument("--serial", action="store_true", help="run in this process (debugging)")
-    s.add_argument("--retry-failed", action="store_true", help="rerun cases that failed")
-    s.add_argument("--netcdf", action="store_true", help="also keep each case's NetCDF")
-    s.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    s.set_defaults(func=_dispatch)
+    s_sub = s.add_subparsers(dest="sweep_command", required=True, metavar="{run,report}")
+    r = s_sub.add_parser(
+        "run",
+        help="run every case of a sweep file into DIR (resumes where it stopped)",
+        description="Run every case of a sweep file; each finished case becomes a row of "
+        "DIR/cases.parquet at once, and rerunning resumes. Exit 1 if a case failed.",
+    )
+    r.add_argument("target", metavar="FILE|PRESET", help="sweep TOML file or sweep preset")
+    r.add_argument("-o", "--output", metavar="DIR", help="sweep directory (required)")
+    r.add_argument("--workers", type=int, help="local Dask worker processes (default: cores)")
+    r.add_argument("--scheduler", metavar="ADDRESS", help="use this existing Dask cluster")
+    r.add_argument("--serial", action="store_true", help="run in this process (debugging)")
+    r.add_argument("--retry-failed", action="store_true", help="rerun cases that failed")
+    r.add_argument("--netcdf", action="store_true", help="also keep each case's NetCDF")
+    r.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    r.set_defaults(func=_cmd_run)
+    rep = s_sub.add_parser(
+        "report",
+        help="figures, percentiles and parameter ranking of a sweep directory",
+        description="Write the report of a sweep directory, finished or not: summary.txt, "
+        'ranking.csv, maps, trends, histograms (docs/sweep.md, "Report").',
+    )
+    rep.add_argument("dir", metavar="DIR", help="the sweep directory (`sweep run -o DIR`)")
+    rep.add_argument("-o", "--output", metavar="OUT", help="report folder (default DIR/report)")
+    rep.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    rep.set_defaults(func=_cmd_report)

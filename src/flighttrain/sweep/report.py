@@ -3,11 +3,14 @@ sweep directory (finished or not: it reads every case stored so far)."""
 
 import itertools
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
+from flighttrain.results.swing import HORIZONTAL_DEG
 from flighttrain.sweep import analysis, figures
-from flighttrain.sweep.spec import SweepError
+from flighttrain.sweep.labels import metric_label, parameter_label
+from flighttrain.sweep.spec import SweepError, load_sweep_text
 from flighttrain.sweep.store import CaseStore
 
 
@@ -30,6 +33,9 @@ def summary_text(
     ]
     for flag in sorted(c for c in table.columns if c.startswith("flag_")):
         lines.append(f"  {flag:<28} {int(table[flag].sum())} cases")
+    if "max_swing_deg" in table:
+        over = int((table["max_swing_deg"] > HORIZONTAL_DEG).sum())
+        lines.append(f"  {'past horizontal':<28} {over} cases (max swing above 90 deg)")
     lines.append("")
     head = "metric".ljust(34) + "".join(f"P{p}".rjust(11) for p in analysis.PERCENTILES)
     lines.append(head)
@@ -42,6 +48,26 @@ def summary_text(
             ranked = "; ".join(f"{e.parameter} {_fmt(e.value)}" for e in group)
             lines.append(f"  {metric}: {ranked}")
     return "\n".join(lines) + "\n"
+
+
+def _base_scenario(root: Path) -> dict[str, Any]:
+    """The sweep's base scenario (its sweep.toml resolved from the sweep directory), for
+    the units of the parameters; {} if it cannot be resolved there."""
+    from flighttrain.sweep.cases import resolve_base
+
+    try:
+        spec = load_sweep_text((root / "sweep.toml").read_text())
+        return resolve_base(spec, root)
+    except (OSError, SweepError):
+        return {}
+
+
+def axis_labels(root: Path, parameters: list[str], metrics: list[str]) -> dict[str, str]:
+    """Each parameter's and metric's axis label, with its unit."""
+    base = _base_scenario(root)
+    out = {p: parameter_label(base, p) for p in parameters}
+    out.update({m: metric_label(m) for m in metrics})
+    return out
 
 
 def write_report(root: Path, out: Path) -> list[Path]:
@@ -68,10 +94,12 @@ def write_report(root: Path, out: Path) -> list[Path]:
     if not metrics:
         return files
     varied = [p for p in grid_n if table[p].nunique() > 1]
+    labels = axis_labels(root, grid + dispersion, metrics)
     for px, py in itertools.combinations(varied, 2):
-        files.append(figures.stability_maps(table, px, py, metrics, out / f"map_{px}__{py}.png"))
+        path = out / f"map_{px}__{py}.png"
+        files.append(figures.stability_maps(table, px, py, metrics, path, labels))
     for p in varied:
-        files.append(figures.trends(table, p, metrics, out / f"trend_{p}.png"))
+        files.append(figures.trends(table, p, metrics, out / f"trend_{p}.png", labels))
     if dispersion or int(manifest.get("samples", 1)) > 1:
-        files.append(figures.histograms(table, metrics, out / "histograms.png"))
+        files.append(figures.histograms(table, metrics, out / "histograms.png", labels))
     return files
