@@ -36,8 +36,8 @@ def pointing(
     estimator: dict[str, Any] | None = None,
     acceleration: str | None = None,
 ) -> Model:
-    """The pointing-gust preset, shortened and edited."""
-    d = tomllib.loads(preset_text("pointing-gust"))
+    """The pointing-gust preset with ideal sensing, shortened and edited."""
+    d = tomllib.loads(preset_text("pointing-gust-ideal"))
     d["solver"]["t_end"] = t_end
     if output_rate is not None:
         d["solver"]["output_rate"] = output_rate

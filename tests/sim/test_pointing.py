@@ -71,7 +71,7 @@ def _with_length(s: Scenario, length: float) -> Scenario:
 
 @pytest.fixture(scope="module")
 def tether_pair() -> tuple:
-    long = load_scenario("pointing-tether-length")
+    long = load_scenario("pointing-tether-length-ideal")
     return flighttrain.simulate(_with_length(long, 5.0)), flighttrain.simulate(long)
 
 

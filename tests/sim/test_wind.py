@@ -74,7 +74,7 @@ def test_same_seed_same_run_and_another_seed_another() -> None:
 
 
 def _gust_run(restart: bool, max_step: float, max_order: int = 5) -> dict:
-    base = load_scenario("pointing-gust")
+    base = load_scenario("pointing-gust-ideal")
     solver = base.solver.model_copy(
         update={
             "t_end": 8.0,
