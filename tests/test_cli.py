@@ -1,5 +1,6 @@
 """The command line: exit codes, one-line errors, results never overwritten silently."""
 
+import argparse
 from pathlib import Path
 
 import pytest
@@ -107,3 +108,103 @@ def test_run_with_ripstitch_inserts_it_and_bad_body_is_one_line(
     assert code == 2
     assert err.count("\n") == 0 and "no body named 'nothing'" in err
     assert not (tmp_path / "x").exists()
+
+
+def test_preset_list_describes_scenario_and_sweep_presets(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    import tomllib
+
+    from flighttrain.scenario.load import list_presets
+    from flighttrain.sweep.spec import list_sweep_presets, read_sweep_text
+
+    assert main(["preset", "list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    rows = {ln.split()[0]: ln.split(None, 1)[1] for ln in lines if ln.startswith("  ")}
+    for name in list_presets():  # each with its file's own one-line description
+        assert rows[name] == tomllib.loads(preset_text(name))["description"]
+    for name in list_sweep_presets():
+        assert rows[name] == tomllib.loads(read_sweep_text(name)[0])["description"]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["preset", "list", "extra"],
+        ["preset", "show"],
+        ["run"],
+        ["sweep", "report"],
+        ["validate", "a.toml", "b.toml"],
+        ["export", "x", "--format", "xlsx"],
+    ],
+    ids=[
+        "extra-argument",
+        "show-without-name",
+        "run-without-file",
+        "report-without-dir",
+        "two-files",
+        "unknown-format",
+    ],
+)
+def test_usage_errors_are_one_line_and_exit_2(
+    argv: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("flighttrain: error: ")
+    assert "usage:" not in err
+
+
+def _actions(parser: argparse.ArgumentParser, path: str = "flighttrain") -> list[tuple[str, str]]:
+    """(command path, option or argument) of every action without a help text."""
+    out = []
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                out += _actions(sub, f"{path} {name}")
+        elif not action.help and action.dest != "help":
+            out.append((path, action.dest))
+    return out
+
+
+def test_every_argument_is_described_in_help() -> None:
+    from flighttrain.cli import _parser
+
+    # `wind` is registered by flighttrain.wind.commands, outside this module's reach
+    missing = [(p, a) for p, a in _actions(_parser()) if not p.startswith("flighttrain wind")]
+    assert missing == []
+
+
+def test_sweep_report_has_its_own_help(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sweep", "report", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: flighttrain sweep report")
+    assert "report folder" in out and "--workers" not in out
+
+
+def test_summary_and_export_of_a_saved_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import csv
+
+    from flighttrain.results.dataset import load_result
+
+    out = tmp_path / "run"
+    assert main(["run", str(_short_scenario(tmp_path)), "-o", str(out), "--no-plots"]) == 0
+    printed = capsys.readouterr().out
+    assert main(["summary", str(out)]) == 0
+    again = capsys.readouterr().out
+    # the same summary from the file as from the run (but the last line, `results in`)
+    assert again.strip() == printed.strip().rsplit("\n", 1)[0]
+    assert main(["export", str(out)]) == 0
+    ds = load_result(out / "result.nc")
+    with (out / "csv" / "time_link.csv").open() as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["time [s]", "link", "link_tension [N]", "link_active [1]"]
+    # row order: time-major, links in train order; values written to full precision
+    n_links = ds.sizes["link"]
+    k, j = 7, 3
+    row = rows[1 + k * n_links + j]
+    assert float(row[0]) == ds.time.values[k] and row[1] == str(ds.link.values[j])
+    assert float(row[2]) == ds.link_tension.values[k, j]
+    assert main(["export", str(out)]) == 2  # the csv folder exists now

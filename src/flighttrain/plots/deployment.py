@@ -67,6 +67,7 @@ def sequence(ds: xr.Dataset, path: Path) -> Path:
         whole.plot(t, z, lw=1, color=f"C{c % 10}", label=name)
         zoom[0].plot(t[inside], z[inside], lw=1, color=f"C{c % 10}")
     phases = _shade_phases(whole, ds)
+    _shade_phases(zoom[0], ds)
     whole.axvspan(t0, t1, fc="none", ec="k", lw=0.8, ls=":")
     whole.set_ylabel("altitude above\nground [km]", fontsize=8)
     whole.set_xlabel("time [s]", fontsize=8)

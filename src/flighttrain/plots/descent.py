@@ -25,15 +25,22 @@ def _swing_panel(ax: plt.Axes, ds: xr.Dataset) -> None:
     ax.legend(fontsize=7, loc="upper right")
 
 
-def time_histories(ds: xr.Dataset, path: Path) -> Path:
-    """Paper Figs. 7/8: balloon radius (with a balloon), the swing of each body about its
-    support (if any body swings), the tension of each link; events marked and named."""
+def history_panels(ds: xr.Dataset) -> list[str]:
+    """The panels of `time_histories`, top down: "radius" if the run has a balloon,
+    "swing" if some body swings, then each link's name (its tension)."""
     panels: list[str] = []
     if has_data(ds.get("balloon_radius")):
         panels.append("radius")
     if "swing_deg" in ds and has_data(ds.swing_deg):
         panels.append("swing")
+    return panels + link_groups(ds)
+
+
+def time_histories(ds: xr.Dataset, path: Path) -> Path:
+    """Paper Figs. 7/8: balloon radius (with a balloon), the swing of each body about its
+    support (if any body swings), the tension of each link; events marked and named."""
     groups = link_groups(ds)
+    panels = history_panels(ds)[: -len(groups) or None]
     n = len(panels) + len(groups)
     fig, axes = plt.subplots(n, 1, figsize=(7.5, 1.9 * n + 1.2), sharex=True, squeeze=False)
     ax_list = list(axes[:, 0])

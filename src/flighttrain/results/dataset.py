@@ -187,7 +187,7 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
         },
     )
     ds.time.encoding["_FillValue"] = None  # CF: no fill value on a coordinate
-    _add_swing(ds)
+    add_swing(ds)
     for label, node in _wind_points(model):
         ds[f"wind_{label}"] = _var(
             ("time", "axis"),
@@ -211,9 +211,10 @@ def _label(values: list[str], dim: str, long_name: str) -> xr.Variable:
     return _variable((dim,), np.array(values, dtype=str), {"long_name": long_name})
 
 
-def _add_swing(ds: xr.Dataset) -> None:
-    """Swing of every body about its support (results/swing.py), and the headline
-    body's as `swing_angle_deg` and `swing_angle_xz_deg`."""
+def add_swing(ds: xr.Dataset) -> None:
+    """Add the swing of every body about its support (`swing_deg`, results/swing.py),
+    and the headline body's as `swing_angle_deg` and `swing_angle_xz_deg`, to a dataset
+    that has the node, link and time variables."""
     pos, vel = ds.node_position.values, ds.node_velocity.values
     active = ds.link_active.values.astype(bool)
     ground = float(ds.attrs["ground_altitude_m"])

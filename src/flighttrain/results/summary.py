@@ -187,7 +187,7 @@ def _swing_row(s: SwingStats) -> str:
     return (
         f"  {s.body:<18} {s.max_deg:8.2f} {s.residual_deg:9.2f}   "
         f"about {s.support}, max at t = {s.max_time_s:.1f} s, residual over "
-        f"{s.residual_from_s:.0f}-{s.attached_until_s:.0f} s{flag}"
+        f"{s.residual_from_s:.4g}-{s.attached_until_s:.4g} s{flag}"
     )
 
 

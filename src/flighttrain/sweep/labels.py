@@ -40,20 +40,22 @@ def _field_comments(cls: type[BaseModel]) -> dict[str, str]:
     except (OSError, TypeError):
         return {}
     source = inspect.cleandoc("\n" + source) if source.startswith((" ", "\t")) else source
-    comments: dict[int, str] = {}
+    inline: dict[int, str] = {}  # after code on the same line
+    alone: dict[int, str] = {}  # on a line of its own
     for tok in tokenize.generate_tokens(io.StringIO(source).readline):
         if tok.type == tokenize.COMMENT and tok.string.startswith("#:"):
-            comments[tok.start[0]] = tok.string[2:].strip()
+            own = tok.line.strip().startswith("#")
+            (alone if own else inline)[tok.start[0]] = tok.string[2:].strip()
     out: dict[str, str] = {}
     body = ast.parse(source).body[0]
     assert isinstance(body, ast.ClassDef)
     for node in body.body:
         if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
             line = node.lineno
-            text = [comments[line]] if line in comments else []
+            text = [inline[line]] if line in inline else []
             above = line - 1
-            while above in comments and not text:
-                text.insert(0, comments[above])
+            while above in alone and line not in inline:
+                text.insert(0, alone[above])
                 above -= 1
             out[node.target.id] = " ".join(text)
     return out
