@@ -2,17 +2,28 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
+#: the package and what it needs to run (make demo)
+RUN_STAMP := $(VENV)/.installed-run
+#: the package with the test tools (make test)
 STAMP := $(VENV)/.installed
 
 .PHONY: demo test lint bench clean
 
-$(STAMP): pyproject.toml
+$(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e ".[test]"
-	touch $(STAMP)
 
-demo: $(STAMP)
+$(RUN_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/pip install --quiet -e .
+	touch $(RUN_STAMP)
+
+$(STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/pip install --quiet -e ".[test]"
+	touch $(RUN_STAMP) $(STAMP)
+
+# `warmup` compiles the numeric core once, with a message, so that no run waits silently
+demo: $(RUN_STAMP)
+	$(BIN)/flighttrain warmup
 	$(BIN)/flighttrain run descent-fast -o out/descent-fast --overwrite
 	$(BIN)/flighttrain run descent-slow -o out/descent-slow --overwrite
 	$(BIN)/flighttrain compare out/descent-fast out/descent-slow -o out/compare --overwrite
