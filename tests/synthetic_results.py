@@ -75,12 +75,13 @@ def dataset(
 
 
 def with_pointing(ds: xr.Dataset, error_arcsec: float, floor: float, estimator: str) -> xr.Dataset:
-    """`ds` with a constant pointing error, its resolution floor and the estimator kind."""
+    """`ds` with a pointing error rising linearly to `error_arcsec` at the last sample,
+    its resolution floor and the estimator kind."""
     n = ds.sizes["time"]
     zeros = np.zeros((n, 3))
     ds["pointing_error_arcsec"] = (
         ("time",),
-        np.full(n, error_arcsec),
+        np.linspace(0.5, 1.0, n) * error_arcsec,
         {"units": "arcsec", "resolution_floor_arcsec": floor},
     )
     ds["wheel_torque"] = (("time", "body_axis"), zeros)

@@ -208,3 +208,19 @@ def test_summary_and_export_of_a_saved_run(
     assert float(row[0]) == ds.time.values[k] and row[1] == str(ds.link.values[j])
     assert float(row[2]) == ds.link_tension.values[k, j]
     assert main(["export", str(out)]) == 2  # the csv folder exists now
+
+
+def test_a_run_that_must_compile_the_core_says_so(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from flighttrain import cli, warmup
+
+    monkeypatch.setattr(warmup, "core_is_compiled", lambda: False)
+    progress = cli._Progress(1.0, enabled=False)  # not a terminal: one plain line
+    progress(0.5)
+    progress.close()
+    err = capsys.readouterr().err
+    assert err == f"flighttrain: {warmup.compile_message()}...\n"
+    monkeypatch.setattr(warmup, "core_is_compiled", lambda: True)
+    cli._Progress(1.0, enabled=False).close()
+    assert capsys.readouterr().err == ""

@@ -50,7 +50,8 @@ def test_compare_shows_pointing_only_when_every_run_has_it() -> None:
     mixed = [s.label for s in common_series({"a": pointing, "b": plain})]
     assert "pointing error [arcsec]" in both
     assert "pointing error [arcsec]" not in mixed
-    assert mixed == ["balloon radius [m]", "swing [deg]", "tether tension [N]", "riser tension [N]"]
+    # radius and tensions are constant in these runs: flat panels are left out
+    assert mixed == ["swing [deg]"]
 
 
 def test_the_sequence_axis_ends_just_after_the_last_timeline_event() -> None:

@@ -50,7 +50,15 @@ def common_series(datasets: dict[str, xr.Dataset]) -> list[Series]:
     runs = list(datasets.values())
     groups = [g for g in link_groups(runs[0]) if all(g in link_groups(ds) for ds in runs[1:])]
     pool = [*CANDIDATES, *(Series(f"{g} tension [N]", _tension(g)) for g in groups)]
-    return [s for s in pool if all(has_data(s.read(ds)) for ds in runs)]
+    shared = [s for s in pool if all(has_data(s.read(ds)) for ds in runs)]
+    return [s for s in shared if not all(_constant(s.read(ds)) for ds in runs)]
+
+
+def _constant(da: xr.DataArray | None) -> bool:
+    """The same value at every sample: a panel that tells nothing over time."""
+    v = np.asarray(da.values if da is not None else [], dtype=float)
+    v = v[np.isfinite(v)]
+    return v.size == 0 or bool(np.ptp(v) == 0.0)
 
 
 def compare(datasets: dict[str, xr.Dataset], path: Path) -> Path:

@@ -72,12 +72,21 @@ def stability_maps(
         wide = finite.size > 0 and finite.min() > 0 and finite.max() > 1e3 * finite.min()
         mesh = ax.pcolormesh(m.z, cmap="viridis", norm=LogNorm() if wide else None)
         fig.colorbar(mesh, ax=ax, label=_label(labels, metric))
-        gy, gx = np.nonzero(m.flagged)
-        ax.scatter(
-            gx + 0.5, gy + 0.5, s=90, facecolors="none", edgecolors="red", label="failure flag"
-        )
-        gy, gx = np.nonzero(m.failed)
-        ax.scatter(gx + 0.5, gy + 0.5, s=60, marker="x", color="white", label="failed / incomplete")
+        if m.flagged.any():
+            gy, gx = np.nonzero(m.flagged)
+            ax.scatter(
+                gx + 0.5,
+                gy + 0.5,
+                s=90,
+                facecolors="none",
+                edgecolors="red",
+                label="failure flag or past horizontal",
+            )
+        if m.failed.any():
+            gy, gx = np.nonzero(m.failed)
+            ax.scatter(
+                gx + 0.5, gy + 0.5, s=60, marker="x", color="white", label="failed / incomplete"
+            )
         ax.set_xticks(np.arange(m.x.size) + 0.5, [f"{v:.3g}" for v in m.x], fontsize=7)
         ax.set_yticks(np.arange(m.y.size) + 0.5, [f"{v:.3g}" for v in m.y], fontsize=7)
         ax.set_xlabel(_label(labels, px))
