@@ -2,7 +2,7 @@
 
 Numba compiles the core (right-hand side, Jacobian, event and output kernels,
 diagnostics) at its first use and caches the machine code on disk, keyed by the core's
-source (physics/_jit.py). On the 2-core development machine that first use costs
+source (physics/jit.py). On the 2-core development machine that first use costs
 35-45 s; every later run loads the cache in well under a second. `warmup` pays the
 compile once, visibly, by running a fraction of a second of each kind of preset (point
 masses with a balloon and a parachute, a rigid gondola in both control modes, ripstitch
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numba
 
-import flighttrain.physics._jit  # noqa: F401  (sets numba's cache directory)
+import flighttrain.physics.jit  # noqa: F401  (sets numba's cache directory)
 
 #: the presets whose first fraction of a second compiles every specialisation a run uses
 WARMUP_PRESETS = (
