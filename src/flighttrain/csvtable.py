@@ -12,19 +12,13 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
+from flighttrain import checks
+
 
 def read_text(path: Path, error: type[ValueError], what: str) -> str:
-    """The file's text (UTF-8, an optional BOM dropped); `what` names the expected kind."""
-    try:
-        return path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise error(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise error(f"{path}: is a directory, not a {what}") from None
-    except UnicodeDecodeError as err:
-        raise error(f"{path}: not UTF-8 text (byte {err.start})") from None
-    except OSError as err:
-        raise error(f"{path}: cannot be read: {err.strerror}") from None
+    """The file's text (UTF-8, an optional BOM dropped); `what` names the expected kind
+    (flighttrain.checks.read_text: the messages start with the file's name)."""
+    return checks.read_text(path, what, error, head=str(path))
 
 
 def records(

@@ -157,7 +157,7 @@ def test_bad_file_error_is_one_line_naming_the_value(tmp_path: Path, case: str) 
 
 def test_missing_file(tmp_path: Path) -> None:
     path = tmp_path / "nowhere.csv"
-    with pytest.raises(EnvironmentFileError, match=r"nowhere.csv: no such file"):
+    with pytest.raises(EnvironmentFileError, match=r"nowhere.csv: does not exist"):
         get_environment(str(path))
 
 

@@ -275,7 +275,7 @@ def test_missing_file_and_a_record_without_tearing_exit_2(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert main(["ripstitch", "fit", str(tmp_path / "nope.csv"), "-o", str(tmp_path / "o")]) == 2
-    assert "nope.csv: no such file" in capsys.readouterr().err
+    assert "nope.csv: does not exist" in capsys.readouterr().err
     x = np.linspace(0.0, 0.1, 200)  # an elastic strap: the force only rises
     f = write_csv(
         tmp_path / "strap.csv", ["elongation_m", "force_N"], [[f"{v}", f"{1e5 * v}"] for v in x]
@@ -324,7 +324,7 @@ def test_without_rate_column_damping_is_not_fitted(
     assert main(["ripstitch", "fit", str(tmp_path / "pull.csv"), "-o", str(tmp_path / "o")]) == 0
     link = tomllib.loads(json.loads((tmp_path / "o" / "fit.json").read_text())["toml"])
     assert "damping" not in link and link["dx_stitch"] == pytest.approx(DX_STITCH, rel=1e-3)
-    with pytest.raises(FitError, match="no such file"):
+    with pytest.raises(FitError, match="does not exist"):
         read_pull_csv(tmp_path / "missing.csv")
 
 

@@ -8,6 +8,7 @@ from flighttrain.environment.earth import EarthUSSA76
 from flighttrain.environment.mars import MarsGlenn
 from flighttrain.environment.planets import DATA_DIR
 from flighttrain.environment.tabulated import TabulatedEnvironment
+from flighttrain.errors import ScenarioError, did_you_mean
 
 #: Shipped table files (data/), by environment name; docs/environments.md gives sources.
 TABLE_FILES = {
@@ -31,16 +32,22 @@ def _looks_like_path(spec: str) -> bool:
 def get_environment(spec: str) -> Environment:
     """The environment named `spec` (`environment_names()`), or the table file at path `spec`.
 
-    Raises ValueError for an unknown name, and EnvironmentFileError (a ValueError) for a
-    table file that cannot be read.
+    Raises ScenarioError (a ValueError) for an unknown name, and EnvironmentFileError (a
+    ScenarioError) for a table file that cannot be read.
     """
+    if not isinstance(spec, str):
+        raise ScenarioError(
+            f"environment = {spec!r:.60}: expected a name ({', '.join(environment_names())}) "
+            "or the path to a table file"
+        )
     if spec in _MODELS:
         return _MODELS[spec]()
     if spec in TABLE_FILES:
         return TabulatedEnvironment.from_csv(DATA_DIR / TABLE_FILES[spec])
     if _looks_like_path(spec):
         return TabulatedEnvironment.from_csv(spec)
-    raise ValueError(
+    raise ScenarioError(
         f"unknown environment {spec!r}; expected one of: {', '.join(environment_names())}, "
-        "or the path to a table file (.csv, docs/environments.md)"
+        f"or the path to a table file (.csv, docs/environments.md)"
+        f"{did_you_mean(spec, environment_names())}"
     )

@@ -29,11 +29,12 @@ from numpy.typing import NDArray
 from flighttrain import csvtable as ct
 from flighttrain.constants import specific_gas_constant
 from flighttrain.environment.planets import planet, planets
+from flighttrain.errors import ScenarioError
 
 Array = NDArray[np.float64]
 
 
-class EnvironmentFileError(ValueError):
+class EnvironmentFileError(ScenarioError):
     """An atmosphere table file that cannot be used (the message names file, line, value)."""
 
 
@@ -57,6 +58,21 @@ METADATA_KEYS = {
     "h_max_m": "highest valid altitude [m] (default: the last row)",
 }
 _NUMERIC_KEYS = ("g0_m_s2", "radius_m", "molar_mass_kg_kmol", "gas_constant_J_kg_K")
+#: the largest value a header or a column may give, against a unit or exponent slip
+#: (docs/environments.md): the Sun's surface gravity is 274 m/s^2, Jupiter's radius 7e7 m,
+#: hydrogen's gas constant 4124 J/(kg K); Venus's surface is at 735 K, 65 kg/m^3, 9.2 MPa
+LIMITS = {
+    "g0_m_s2": 1e3,
+    "radius_m": 1e9,
+    "molar_mass_kg_kmol": 1e3,
+    "gas_constant_J_kg_K": 1e5,
+    "h_min_m": 1e7,
+    "h_max_m": 1e7,
+    ALTITUDE: 1e7,
+    TEMPERATURE: 1e4,
+    DENSITY: 1e4,
+    PRESSURE: 1e9,
+}
 _META_LINE = re.compile(r"^([A-Za-z][A-Za-z0-9_]*)\s*:\s*(.*)$")
 
 
@@ -111,7 +127,15 @@ def _meta_number(meta: dict[str, tuple[int, str]], key: str, name: str) -> float
         raise EnvironmentFileError(f"{where}: {text[:40]!r} is not a number") from None
     if not np.isfinite(value) or (key in _NUMERIC_KEYS and value <= 0.0):
         raise EnvironmentFileError(f"{where}: {text[:40]!r} must be a positive number")
+    _check_limit(value, key, where)
     return value
+
+
+def _check_limit(value: float, key: str, where: str) -> None:
+    if abs(value) > LIMITS[key]:
+        raise EnvironmentFileError(
+            f"{where}: {value:g} is beyond the largest accepted magnitude {LIMITS[key]:g}"
+        )
 
 
 def _required_text(meta: dict[str, tuple[int, str]], key: str, name: str) -> str:
@@ -180,6 +204,7 @@ def _columns(
                 raise EnvironmentFileError(
                     f"{name}: line {line}, column {col!r}: {row[i].strip()!r} must be positive"
                 )
+            _check_limit(value, col, f"{name}: line {line}, column {col!r}")
             values[col][r] = value
         lines.append(line)
     return lines, values

@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from flighttrain import csvtable as ct
+from flighttrain.errors import ScenarioError
 from flighttrain.physics.ripstitch import envelope, with_damper
 
 Array = NDArray[np.float64]
@@ -58,7 +59,7 @@ UNITS = {
 }
 
 
-class FitError(ValueError):
+class FitError(ScenarioError):
     """A pull record that cannot be read or fitted. The message is one line naming the
     file and, where there is one, the line and column at fault."""
 

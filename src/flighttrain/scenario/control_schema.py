@@ -6,14 +6,25 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, Field, field_validator, model_validator
 
-from flighttrain.scenario.types import STRICT, NonNegative, Positive, Vector3
+from flighttrain.scenario.types import (
+    STRICT,
+    Azimuth,
+    DampingRatio,
+    Elevation,
+    Gain,
+    Quaternion,
+    Rate,
+    Seed,
+    Time,
+    Vector3,
+)
 
 
 class _Strict(BaseModel):
     model_config = STRICT
 
 
-def check_unit_quaternion(v: str | tuple[float, float, float, float]) -> None:
+def check_unit_quaternion(v: str | Quaternion) -> None:
     """A quaternion given as numbers must be unit (within 1e-9); a keyword passes."""
     if not isinstance(v, str):
         n = math.sqrt(sum(c * c for c in v))
@@ -26,12 +37,12 @@ class LoopGains(_Strict):
     unless given explicitly."""
 
     enabled: bool = True
-    frequency_hz: Positive = 1.0  #: paper Sec. V.B: 2 pi rad/s
-    damping_ratio: Positive = 1.0  #: paper Sec. V.B: critically damped
+    frequency_hz: Annotated[float, Field(gt=0.0, le=1e4)] = 1.0  #: paper Sec. V.B: 2 pi rad/s
+    damping_ratio: Annotated[DampingRatio, Field(gt=0.0)] = 1.0  #: paper Sec. V.B: critical
     #: design inertia [kg m^2]; "model": the loop's own diagonal inertia at the start
-    inertia: Literal["model"] | Positive = "model"
-    proportional: Positive | None = None  #: Gp [N m/rad]: overrides the design
-    derivative: Positive | None = None  #: Gv [N m s/rad]
+    inertia: Literal["model"] | Gain = "model"
+    proportional: Gain | None = None  #: Gp [N m/rad]: overrides the design
+    derivative: Gain | None = None  #: Gv [N m s/rad]
     feedback_linearization: bool = True  #: add h_cancel (Coriolis/centrifugal terms)
 
 
@@ -40,11 +51,11 @@ class CameraCommand(_Strict):
     inertially fixed ground point given directly or by the line of sight at t = 0."""
 
     kind: Literal["direction", "target"] = "target"
-    azimuth_deg: float = 0.0  #: from n1 towards n2 [deg]
-    elevation_deg: float = -10.0  #: above the horizon [deg] (paper Sec. V.B: -10)
-    step_time: NonNegative | None = None  #: [s] (direction only)
-    step_azimuth_deg: float = 0.0  #: azimuth after the step [deg]
-    step_elevation_deg: float = 0.0  #: elevation after the step [deg]
+    azimuth_deg: Azimuth = 0.0  #: from n1 towards n2 [deg]
+    elevation_deg: Elevation = -10.0  #: above the horizon [deg] (paper Sec. V.B: -10)
+    step_time: Time | None = None  #: [s] (direction only)
+    step_azimuth_deg: Azimuth = 0.0  #: azimuth after the step [deg]
+    step_elevation_deg: Elevation = 0.0  #: elevation after the step [deg]
     #: target point [m]; None: where the initial line of sight meets the ground
     point: Vector3 | None = None
     #: the acceleration the tracking profiler feeds forward: an accelerometer at the
@@ -58,11 +69,12 @@ class Estimator(_Strict):
     complementary filter (needs control.mode = "discrete"); seeded."""
 
     kind: Literal["ideal", "noisy"] = "ideal"
-    gyro_noise: NonNegative = 1e-6  #: white rate noise per sample [rad/s]
+    gyro_noise: Annotated[float, Field(ge=0.0, le=1.0)] = 1e-6  #: white noise per sample [rad/s]
     gyro_bias: Vector3 = (0.0, 0.0, 0.0)  #: [rad/s]
-    star_tracker_noise_arcsec: NonNegative = 1.0  #: per axis, per sample [arcsec]
+    #: per axis, per sample [arcsec] (at most 10 degrees)
+    star_tracker_noise_arcsec: Annotated[float, Field(ge=0.0, le=36_000.0)] = 1.0
     filter_gain: Annotated[float, Field(gt=0.0, le=1.0)] = 0.05  #: star-tracker blend per tick
-    seed: int = 0
+    seed: Seed = 0
 
 
 class Control(_Strict):
@@ -71,19 +83,17 @@ class Control(_Strict):
     #: "continuous": torques are functions of the state inside the ODE (the paper's
     #: Simulink model); "discrete": computed at `rate` and held (zero-order hold)
     mode: Literal["continuous", "discrete"] = "continuous"
-    rate: Positive = 100.0  #: controller rate for "discrete" [Hz]
+    rate: Rate = 100.0  #: controller rate for "discrete" [Hz]
     wheels: LoopGains = LoopGains()
     camera: LoopGains = LoopGains()
     command: CameraCommand = CameraCommand()
     #: gondola attitude the wheels hold: "initial" or a unit quaternion
-    attitude: Literal["initial"] | tuple[float, float, float, float] = "initial"
+    attitude: Literal["initial"] | Quaternion = "initial"
     estimator: Estimator = Estimator()
 
     @field_validator("attitude")
     @classmethod
-    def _unit(
-        cls, v: Literal["initial"] | tuple[float, float, float, float]
-    ) -> Literal["initial"] | tuple[float, float, float, float]:
+    def _unit(cls, v: Literal["initial"] | Quaternion) -> Literal["initial"] | Quaternion:
         check_unit_quaternion(v)
         return v
 

@@ -8,13 +8,21 @@ from typing import Any
 import tomli_w
 from pydantic import ValidationError
 
+from flighttrain.checks import read_text
+from flighttrain.errors import ScenarioError, did_you_mean
+from flighttrain.scenario.messages import one_line
 from flighttrain.scenario.schema import Scenario
 
 _PRESETS = "flighttrain.scenario.presets"
 
-
-class ScenarioError(ValueError):
-    """A scenario that cannot be used; the message is one line naming field and value."""
+__all__ = [
+    "ScenarioError",
+    "list_presets",
+    "load_scenario",
+    "parse_scenario",
+    "preset_text",
+    "scenario_to_toml",
+]
 
 
 def list_presets() -> list[str]:
@@ -25,62 +33,51 @@ def list_presets() -> list[str]:
 
 def preset_text(name: str) -> str:
     """The TOML text of preset `name`."""
-    if name not in list_presets():
-        raise ScenarioError(f"preset: unknown preset {name!r}; expected one of {list_presets()}")
+    names = list_presets()
+    if name not in names:
+        raise ScenarioError(
+            f"preset: unknown preset {name!r}{did_you_mean(name, names)} (expected one of {names})"
+        )
     return resources.files(_PRESETS).joinpath(f"{name}.toml").read_text()
 
 
-_TAGS = {"point_mass", "rigid_gondola", "balloon", "parachute", "anchor", "tether", "ripstitch"}
-
-
-def _location(loc: tuple[int | str, ...]) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif part in _TAGS or part.startswith("tagged-union["):
-            continue  # discriminated-union tags pydantic inserts in the path
-        else:
-            out += f".{part}" if out else str(part)
-    return out or "scenario"
-
-
 def _one_line(err: ValidationError) -> str:
-    e = err.errors()[0]
-    where = _location(tuple(e["loc"]))
-    msg = e["msg"].removeprefix("Value error, ")
-    if e["type"] == "missing":
-        return f"{where}: missing required field"
-    if e["type"] == "extra_forbidden":
-        return f"{where}: unknown field (value {e['input']!r})"
-    if isinstance(e.get("input"), dict | list):
-        # a check across fields: its message names the field and value itself
-        return msg if " = " in msg or msg.startswith(("train", "release")) else f"{where}: {msg}"
-    return f"{where} = {e.get('input')!r}: {msg}"
+    """The one-line message of a scenario's validation error (scenario.messages)."""
+    return one_line(err, Scenario)
 
 
 def parse_scenario(data: dict[str, Any]) -> Scenario:
     """Validate a mapping into a Scenario; raise ScenarioError with a one-line message."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"scenario = {data!r:.60}: expected a table (a mapping of fields)")
     try:
         return Scenario.model_validate(data)
     except ValidationError as err:
         raise ScenarioError(_one_line(err)) from None
 
 
+def parse_toml(text: str, source: str, error: type[ValueError] = ScenarioError) -> dict[str, Any]:
+    """The mapping of TOML `text`; `error` names `source` and the TOML parser's reason."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise error(f"{source}: not valid TOML ({err})") from None
+
+
 def load_scenario(path_or_preset: str | Path) -> Scenario:
     """Read a scenario from a TOML file, or the preset of that name."""
+    if not isinstance(path_or_preset, str | Path):
+        raise ScenarioError(
+            f"scenario = {path_or_preset!r:.60}: expected a preset name or a TOML file path"
+        )
     p = Path(path_or_preset)
-    if p.suffix == ".toml" or p.exists():
-        if not p.is_file():
-            raise ScenarioError(f"file: {str(p)!r} does not exist")
-        text = p.read_text()
+    if p.suffix == ".toml" or p.exists() or p.is_symlink() or len(p.parts) > 1:
+        text = read_text(p, "scenario file")
+        source = f"scenario file {str(p)!r}"
     else:
         text = preset_text(str(path_or_preset))
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise ScenarioError(f"file: {str(p)!r} is not valid TOML ({err})") from None
-    return parse_scenario(data)
+        source = f"preset {str(path_or_preset)!r}"
+    return parse_scenario(parse_toml(text, source))
 
 
 def scenario_to_toml(scenario: Scenario) -> str:

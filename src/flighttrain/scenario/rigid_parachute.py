@@ -9,14 +9,26 @@ point up to the apex), from the mass centre.
 
 import itertools
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import field_validator, model_validator
 
-from flighttrain.scenario.types import NonNegative, Positive, Strict, Vector3
+from flighttrain.scenario.types import (
+    Coefficient,
+    CoefficientOrZero,
+    Inertia,
+    Mass,
+    Radius,
+    Slope,
+    Strict,
+    Vector3,
+    fixed_items,
+)
 
 #: one row of a coefficient table: (alpha_deg, C_T, C_N, C_m)
-CoefficientRow = tuple[float, float, float, float]
+CoefficientRow = Annotated[
+    tuple[float, float, float, float], fixed_items(4, "4 numbers [alpha_deg, C_T, C_N, C_m]")
+]
 
 #: the fields of the default coefficient model, replaced as a whole by a user table
 _MODEL_FIELDS = ("drag_coefficient", "normal_force_slope", "moment_slope")
@@ -55,25 +67,25 @@ class RigidParachute(Strict):
 
     type: Literal["rigid_parachute"]
     name: str = "parachute"
-    mass: Positive  #: canopy and lines [kg]
-    radius: Positive  #: nominal radius R: S = pi R^2, D = 2 R [m]
-    transverse_inertia: Positive  #: about the mass centre, p1 and p2 [kg m^2]
-    axial_inertia: Positive  #: about p3 [kg m^2]
+    mass: Mass  #: canopy and lines [kg]
+    radius: Radius  #: nominal radius R: S = pi R^2, D = 2 R [m]
+    transverse_inertia: Inertia  #: about the mass centre, p1 and p2 [kg m^2]
+    axial_inertia: Inertia  #: about p3 [kg m^2]
     #: mass centre to the suspension-line confluence point, where the riser hangs [m]
     #: (default: the paper's 2-m lines, mass centre taken at the canopy)
     confluence: Vector3 = (0.0, 0.0, -2.0)
     #: mass centre to the aerodynamic reference point the coefficients refer to [m]
     reference_point: Vector3 = (0.0, 0.0, 0.0)
-    drag_coefficient: Positive = 0.75  #: C_D0 = C_T(0) (Knacke: 0.60-0.85, cross type)
+    drag_coefficient: Coefficient = 0.75  #: C_D0 = C_T(0) (Knacke: 0.60-0.85, cross type)
     #: C_N_alpha [1/rad]; None: C_D0 (the resultant along the flow, a pure drag)
-    normal_force_slope: float | None = None
-    moment_slope: float = -0.1  #: C_m_alpha [1/rad] about the reference point; < 0 stable
+    normal_force_slope: Slope | None = None
+    moment_slope: Slope = -0.1  #: C_m_alpha [1/rad] about the reference point; < 0 stable
     #: rows (alpha_deg, C_T, C_N, C_m) replacing the three model fields above
     coefficients: list[CoefficientRow] | None = None
-    pitch_damping: float = 0.0  #: C_mq on the rate w D / (2 V); < 0 damps
-    axial_added_mass_coefficient: NonNegative = 1.07  #: k_a (MODEL.md sec. 10)
-    normal_added_mass_coefficient: NonNegative = 0.5  #: k_n (engineering guess)
-    added_inertia_coefficient: NonNegative = 0.2  #: k_J (engineering guess)
+    pitch_damping: Slope = 0.0  #: C_mq on the rate w D / (2 V); < 0 damps
+    axial_added_mass_coefficient: CoefficientOrZero = 1.07  #: k_a (MODEL.md sec. 10)
+    normal_added_mass_coefficient: CoefficientOrZero = 0.5  #: k_n (engineering guess)
+    added_inertia_coefficient: CoefficientOrZero = 0.2  #: k_J (engineering guess)
 
     @field_validator("coefficients")
     @classmethod

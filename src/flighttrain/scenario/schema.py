@@ -25,11 +25,44 @@ from flighttrain.scenario.control_schema import Estimator as Estimator
 from flighttrain.scenario.control_schema import LoopGains as LoopGains
 from flighttrain.scenario.control_schema import check_unit_quaternion
 from flighttrain.scenario.rigid_parachute import RigidParachute
-from flighttrain.scenario.types import STRICT, NonNegative, Positive, Vector3
+from flighttrain.scenario.types import (
+    MAX_ACTUATOR,
+    MAX_MASS,
+    STRICT,
+    Actuator,
+    Altitude,
+    Coefficient,
+    CoefficientOrZero,
+    Damping,
+    DampingRatio,
+    DragArea,
+    Duration,
+    Force,
+    Fraction,
+    Inertia,
+    InertiaOrZero,
+    Length,
+    Mass,
+    MassOrZero,
+    Matrix3,
+    Pair,
+    Quaternion,
+    Radius,
+    Rate,
+    Stiffness,
+    Superheat,
+    Tilt,
+    Time,
+    Torque,
+    Vector3,
+)
 from flighttrain.scenario.wind_schema import Gust as Gust
 from flighttrain.scenario.wind_schema import MeanWind as MeanWind
 from flighttrain.scenario.wind_schema import Turbulence as Turbulence
 from flighttrain.scenario.wind_schema import Wind as Wind
+
+#: most segments of one tether (the Jacobian's cost grows with them)
+MAX_SEGMENTS = 2000
 
 
 class _Strict(BaseModel):
@@ -41,11 +74,8 @@ class PointMass(_Strict):
 
     type: Literal["point_mass"]
     name: str
-    mass: Positive  #: [kg]
-    drag_area: NonNegative = 0.0  #: C_D S [m^2]
-
-
-Matrix3 = tuple[Vector3, Vector3, Vector3]
+    mass: Mass  #: [kg]
+    drag_area: DragArea = 0.0  #: C_D S [m^2]
 
 
 def _spd(m: Matrix3) -> Matrix3:
@@ -67,25 +97,26 @@ class Wheels(_Strict):
     0.5-kg flywheel of 0.01 kg m^2 (a 0.2-m rim) at 6000 rpm stores 6.3 N m s.
     """
 
-    mass: NonNegative = 0.5  #: each [kg]
-    axial_inertia: Positive = 1e-2  #: [kg m^2]
-    transverse_inertia: NonNegative = 5e-3  #: about G+ [kg m^2]
-    torque_limit: NonNegative = 1.0  #: [N m]; 0 = unlimited
-    speed_limit: NonNegative = 628.0  #: [rad/s] (6000 rpm); 0 = unlimited
-    viscous_friction: NonNegative = 0.0  #: [N m s/rad]
-    coulomb_friction: NonNegative = 0.0  #: [N m]
-    coulomb_speed: Positive = 0.01  #: tanh regularisation speed [rad/s]
+    mass: MassOrZero = 0.5  #: each [kg]
+    axial_inertia: Inertia = 1e-2  #: [kg m^2]
+    transverse_inertia: InertiaOrZero = 5e-3  #: about G+ [kg m^2]
+    torque_limit: Torque = 1.0  #: [N m]; 0 = unlimited
+    speed_limit: Actuator = 628.0  #: [rad/s] (6000 rpm); 0 = unlimited
+    viscous_friction: Actuator = 0.0  #: [N m s/rad]
+    coulomb_friction: Actuator = 0.0  #: [N m]
+    #: tanh regularisation speed [rad/s]
+    coulomb_speed: Annotated[float, Field(gt=0.0, le=MAX_ACTUATOR)] = 0.01
 
 
 class Camera(_Strict):
     """A camera on a two-axis gimbal (universal joint): outer theta about b3, inner phi."""
 
-    mass: Positive = 0.3  #: [kg]
+    mass: Mass = 0.3  #: [kg]
     #: central inertia in camera axes [kg m^2] (default: 0.3-kg cube of 0.158 m)
     inertia: Matrix3 = ((1.25e-3, 0.0, 0.0), (0.0, 1.25e-3, 0.0), (0.0, 0.0, 1.25e-3))
     hinge: Vector3 = (0.0, 0.0, -0.25)  #: G+ to the hinge, gondola axes [m]
     offset: Vector3 = (0.0, 0.0, 0.0)  #: hinge to camera mass centre, camera axes [m]
-    torque_limit: NonNegative = 0.5  #: per gimbal axis [N m]; 0 = unlimited
+    torque_limit: Torque = 0.5  #: per gimbal axis [N m]; 0 = unlimited
 
     @field_validator("inertia")
     @classmethod
@@ -98,10 +129,10 @@ class RigidGondola(_Strict):
 
     type: Literal["rigid_gondola"]
     name: str = "gondola"
-    mass: Positive  #: structure, without wheels and camera [kg]
+    mass: Mass  #: structure, without wheels and camera [kg]
     inertia: Matrix3  #: central inertia of the structure, gondola axes [kg m^2]
     attach: Vector3 = (0.0, 0.0, 0.5)  #: G+ to the tether attachment H1 [m]
-    drag_area: NonNegative = 0.0  #: C_D S at G+ [m^2]
+    drag_area: DragArea = 0.0  #: C_D S at G+ [m^2]
     wheels: Wheels = Wheels()
     #: every rigid gondola carries a camera (its two gimbal states are always integrated)
     camera: Camera = Camera()
@@ -115,7 +146,7 @@ class RigidGondola(_Strict):
 class VelocityChange(_Strict):
     """From `time` on, an anchor moves at `velocity` (a test machine's cross-head)."""
 
-    time: Annotated[float, Field(gt=0.0)]  #: [s]
+    time: Duration  #: [s]
     velocity: Vector3  #: [m/s]
 
 
@@ -147,8 +178,8 @@ class Inflation(_Strict):
     """
 
     kind: Literal["radius", "gas_mass"] = "radius"
-    times: list[float]  #: [s], strictly increasing
-    values: list[Positive]  #: [m] or [kg]
+    times: list[Time]  #: [s], strictly increasing
+    values: list[Annotated[float, Field(gt=0.0, le=MAX_MASS)]]  #: [m] or [kg]
 
     @model_validator(mode="after")
     def _table(self) -> "Inflation":
@@ -164,27 +195,27 @@ class Balloon(_Strict):
 
     type: Literal["balloon"]
     name: str = "balloon"
-    envelope_mass: Positive  #: [kg]
+    envelope_mass: Mass  #: [kg]
     inflation: Inflation
     lift_gas: Literal["helium", "hydrogen"] = "helium"
     #: superpressure balloon: fixed lift-gas mass [kg] in the envelope whose radius the
     #: table gives (needs inflation.kind = "radius"); None: the gas fills the volume at
     #: ambient pressure
-    gas_mass: Positive | None = None
+    gas_mass: Mass | None = None
     #: fraction of the volume filled by lift gas (paper a_He); the rest is ambient gas
     lift_gas_fraction: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
-    superheat: float = 0.0  #: gas temperature minus ambient [K]
-    drag_coefficient: NonNegative = 0.4  #: C_Db (paper Sec. II.A)
+    superheat: Superheat = 0.0  #: gas temperature minus ambient [K]
+    drag_coefficient: CoefficientOrZero = 0.4  #: C_Db (paper Sec. II.A)
     #: lateral vortex-shedding coefficient C_s; the paper uses C_Db (MODEL.md sec. 4)
-    shedding_coefficient: NonNegative = 0.4
-    strouhal: Positive = 0.2  #: Sr (paper Sec. II.A)
-    added_mass_coefficient: NonNegative = 0.5  #: sphere (paper Sec. II.A)
+    shedding_coefficient: CoefficientOrZero = 0.4
+    strouhal: Coefficient = 0.2  #: Sr (paper Sec. II.A)
+    added_mass_coefficient: CoefficientOrZero = 0.5  #: sphere (paper Sec. II.A)
     #: the shedding force acts along this axis' component normal to the relative flow
     shedding_axis: Vector3 = (1.0, 0.0, 0.0)
     #: gas-mass inflation: radius of the full envelope [m]. The lift gas fills the volume
     #: at ambient pressure up to it, and from there on the balloon is a superpressure
     #: sphere of that radius holding the gas mass of the table; None: no limit
-    max_radius: Positive | None = None
+    max_radius: Radius | None = None
 
     @field_validator("shedding_axis")
     @classmethod
@@ -215,11 +246,11 @@ class Parachute(_Strict):
 
     type: Literal["parachute"]
     name: str = "parachute"
-    mass: Positive  #: canopy and lines [kg]
-    radius: Positive  #: nominal radius, S_p = pi R^2 [m]
-    drag_coefficient: Positive = 0.75  #: C_D0 on the nominal area (Knacke: 0.60-0.85)
+    mass: Mass  #: canopy and lines [kg]
+    radius: Radius  #: nominal radius, S_p = pi R^2 [m]
+    drag_coefficient: Coefficient = 0.75  #: C_D0 on the nominal area (Knacke: 0.60-0.85)
     #: apparent mass k_a rho (4/3) pi R^3; 0 keeps the paper's bare point mass
-    added_mass_coefficient: NonNegative = 0.0
+    added_mass_coefficient: CoefficientOrZero = 0.0
 
 
 class Tether(_Strict):
@@ -227,23 +258,23 @@ class Tether(_Strict):
 
     type: Literal["tether"]
     name: str
-    length: Positive  #: unstretched length [m]
-    segments: Annotated[int, Field(ge=1, le=2000)] = 10
-    linear_density: Positive  #: [kg/m]
-    axial_stiffness: Positive  #: EA [N]
+    length: Length  #: unstretched length [m]
+    segments: Annotated[int, Field(ge=1, le=MAX_SEGMENTS)] = 10
+    linear_density: Annotated[float, Field(gt=0.0, le=1e3)]  #: [kg/m]
+    axial_stiffness: Stiffness  #: EA [N]
     #: damping ratio per segment (c = 2 zeta sqrt(k m)); ignored if `damping` or
     #: `retardation_time` is given
-    damping_ratio: NonNegative = 0.02
-    damping: NonNegative | None = None  #: strain-rate coefficient C [N s]
+    damping_ratio: DampingRatio = 0.02
+    damping: Damping | None = None  #: strain-rate coefficient C [N s]
     #: Kelvin-Voigt retardation time tau [s]: C = EA tau, the same material damping
     #: whatever the segment count (a mode of frequency w gets zeta = w tau / 2);
     #: used if given and `damping` is not
-    retardation_time: NonNegative | None = None
-    diameter: NonNegative = 0.0  #: for cross-flow drag [m]; 0 turns drag off
-    drag_coefficient: NonNegative = 1.2  #: cylinder C_D (MODEL.md sec. 4)
+    retardation_time: Annotated[float, Field(ge=0.0, le=1e3)] | None = None
+    diameter: Annotated[float, Field(ge=0.0, le=10.0)] = 0.0  #: for cross-flow drag [m]; 0 = none
+    drag_coefficient: CoefficientOrZero = 1.2  #: cylinder C_D (MODEL.md sec. 4)
     #: packed: the tether starts this long between its ends [m] (each segment
     #: stowed_length / segments) until a timeline `deploy` action pays it out to `length`
-    stowed_length: Positive | None = None
+    stowed_length: Length | None = None
 
 
 class Ripstitch(_Strict):
@@ -258,17 +289,17 @@ class Ripstitch(_Strict):
 
     type: Literal["ripstitch"]
     name: str
-    length: Positive  #: folded length between its two ends, unloaded [m]
+    length: Length  #: folded length between its two ends, unloaded [m]
     law: Literal["zigzag", "stateful"] = "stateful"
-    f_min: Positive  #: [N]
-    f_max: Positive  #: [N]
-    dx_stitch: Positive  #: period of the zig-zag: one group of stitch rows [m]
-    dx_max: Positive  #: tearable length [m]
-    elastic_stiffness: Positive  #: k_e of the loading and unloading line [N/m]
-    strap_stiffness: Positive | None = None  #: past dx_max [N/m]; default k_e
-    damping: NonNegative = 0.0  #: parallel viscous damper c [N s/m]
+    f_min: Force  #: [N]
+    f_max: Force  #: [N]
+    dx_stitch: Length  #: period of the zig-zag: one group of stitch rows [m]
+    dx_max: Length  #: tearable length [m]
+    elastic_stiffness: Stiffness  #: k_e of the loading and unloading line [N/m]
+    strap_stiffness: Stiffness | None = None  #: past dx_max [N/m]; default k_e
+    damping: Damping = 0.0  #: parallel viscous damper c [N s/m]
     after: Literal["strap", "cut"] = "strap"  #: what happens once torn through
-    mass: NonNegative = 0.0  #: webbing mass, lumped half at each end [kg]
+    mass: MassOrZero = 0.0  #: webbing mass, lumped half at each end [kg]
 
     @model_validator(mode="after")
     def _ordered(self) -> "Ripstitch":
@@ -298,25 +329,23 @@ class Initial(_Strict):
     or, with altitude = "float", at rest in static equilibrium at neutral buoyancy."""
 
     #: altitude of the bottom body [m], or "float": solve for neutral buoyancy
-    altitude: float | Literal["float"]
+    altitude: Altitude | Literal["float"]
     #: "terminal": every body descends at the train's terminal velocity; or [vx, vy, vz]
     velocity: Literal["terminal"] | Vector3 = "terminal"
-    tilt_deg: float = 0.0  #: tilt of the train from the vertical in the x-z plane [deg]
+    tilt_deg: Tilt = 0.0  #: tilt of the train from the vertical in the x-z plane [deg]
     #: "none": links unstretched (zero tension); "taut": each link stretched by the
     #: tension that moves the straight train as one body under its external forces
     stretch: Literal["none", "taut"] = "none"
     #: rigid gondola attitude: "equilibrium" (hanging still) or a unit quaternion
-    attitude: Literal["equilibrium"] | tuple[float, float, float, float] = "equilibrium"
+    attitude: Literal["equilibrium"] | Quaternion = "equilibrium"
     #: gimbal angles (theta, phi) [deg], or "command": pointing along the camera command
-    gimbal_deg: Literal["command"] | tuple[float, float] = "command"
+    gimbal_deg: Literal["command"] | Pair = "command"
     #: reaction-wheel spin rates relative to the gondola [rad/s] (a momentum bias)
     wheel_speed: Vector3 = (0.0, 0.0, 0.0)
 
     @field_validator("attitude")
     @classmethod
-    def _unit(
-        cls, v: Literal["equilibrium"] | tuple[float, float, float, float]
-    ) -> Literal["equilibrium"] | tuple[float, float, float, float]:
+    def _unit(cls, v: Literal["equilibrium"] | Quaternion) -> Literal["equilibrium"] | Quaternion:
         check_unit_quaternion(v)
         return v
 
@@ -329,7 +358,7 @@ class Release(_Strict):
     parachute: str = "parachute"
     on_altitude: bool = True  #: cut when the balloon's altitude reaches the parachute's
     on_slack: bool = True  #: cut when that link's tension turns negative after loading
-    arm_tension: Positive = 1.0  #: tension that marks the link as loaded [N]
+    arm_tension: Force = 1.0  #: tension that marks the link as loaded [N]
 
 
 class Condition(_Strict):
@@ -359,8 +388,8 @@ class Condition(_Strict):
     body: str | None = None
     other: str | None = None
     link: str | None = None
-    value: float = 0.0  #: [s], [m] or [m/s] by kind
-    arm_tension: Positive = 1.0  #: `slack`: the tension that marks the link loaded [N]
+    value: Altitude = 0.0  #: [s], [m] or [m/s] by kind
+    arm_tension: Force = 1.0  #: `slack`: the tension that marks the link loaded [N]
 
 
 class Action(_Strict):
@@ -398,7 +427,7 @@ class TimelineEvent(_Strict):
 
     name: str
     after: str | None = None  #: an earlier timeline event; None: armed from t = 0
-    delay: NonNegative = 0.0  #: [s] after `after` before it is armed
+    delay: Time = 0.0  #: [s] after `after` before it is armed
     when: Literal["first", "all"] = "first"
     conditions: list[Condition] = []
     actions: list[Action] = []
@@ -408,17 +437,17 @@ class TimelineEvent(_Strict):
 class Solver(_Strict):
     """Integration settings (CVODE BDF, sim/integrator.py)."""
 
-    t_end: Positive  #: [s]
-    output_rate: Positive = 50.0  #: samples per second [Hz]
-    rtol: Annotated[float, Field(gt=0.0, lt=1.0)] = 1e-6
-    atol_position: Positive = 1e-6  #: [m]
-    atol_velocity: Positive = 1e-6  #: [m/s]
+    t_end: Duration  #: [s]
+    output_rate: Rate = 50.0  #: samples per second [Hz]
+    rtol: Fraction = 1e-6
+    atol_position: Fraction = 1e-6  #: [m]
+    atol_velocity: Fraction = 1e-6  #: [m/s]
     #: rigid gondola angles [rad] and rates [rad/s] (1e-9 rad = 0.2 milliarcsec)
-    atol_angle: Positive = 1e-9
+    atol_angle: Fraction = 1e-9
     #: restart the integrator at every gust edge (and command step); false only to see
     #: what the step-size control pays without it (docs/wind.md)
     restart_at_jumps: bool = True
-    max_step: NonNegative = 0.0  #: [s]; 0 = unbounded
+    max_step: Time = 0.0  #: [s]; 0 = unbounded
     #: BDF order limit. 2 (A-stable) suits lightly damped stiff modes such as a tether's
     #: ringing; orders 3-5 lose stability near the imaginary axis and there take far
     #: more steps, but are faster and more accurate where such modes are damped
@@ -445,7 +474,7 @@ class Scenario(_Strict):
     solver: Solver
     #: the run stops when a body still joined to the balloon (or, with no balloon, to
     #: the bottom body) reaches it; a released part lands there and stays [m]
-    ground_altitude: float = 0.0
+    ground_altitude: Altitude = 0.0
 
     @field_validator("environment")
     @classmethod

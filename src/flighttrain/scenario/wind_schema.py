@@ -5,7 +5,17 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, Field, field_validator, model_validator
 
-from flighttrain.scenario.types import STRICT, NonNegative, Positive, Vector3
+from flighttrain.scenario.types import (
+    MAX_SPEED,
+    STRICT,
+    Altitude,
+    Azimuth,
+    Duration,
+    Seed,
+    Speed,
+    Time,
+    Vector3,
+)
 
 
 class _Strict(BaseModel):
@@ -20,10 +30,10 @@ class Gust(_Strict):
     / 2, smooth at both ends."""
 
     shape: Literal["rectangular", "one-minus-cosine"] = "rectangular"
-    speed: NonNegative  #: peak speed [m/s]
+    speed: Speed  #: peak speed [m/s]
     direction: Vector3 = (1.0, 0.0, 0.0)  #: normalised on use
-    start: NonNegative = 0.0  #: [s]
-    duration: Positive  #: [s]
+    start: Time = 0.0  #: [s]
+    duration: Duration  #: [s]
 
     @field_validator("direction")
     @classmethod
@@ -38,9 +48,9 @@ class MeanWind(_Strict):
 
     `direction_deg` is the azimuth the wind blows toward, from n1 toward n2."""
 
-    speed: NonNegative | list[NonNegative] = 0.0  #: [m/s], one per altitude
-    direction_deg: float | list[float] = 0.0  #: [deg], one per altitude
-    altitudes: list[float] | None = None  #: [m], strictly increasing; None: constant
+    speed: Speed | list[Speed] = 0.0  #: [m/s], one per altitude
+    direction_deg: Azimuth | list[Azimuth] = 0.0  #: [deg], one per altitude
+    altitudes: list[Altitude] | None = None  #: [m], strictly increasing; None: constant
 
     @model_validator(mode="after")
     def _table(self) -> "MeanWind":
@@ -64,10 +74,11 @@ class Turbulence(_Strict):
     in time (its knots are not restarts: the wind is continuous there)."""
 
     model: Literal["gauss-markov"] = "gauss-markov"
-    sigma: list[NonNegative]  #: [m/s] per axis (x; x, y; or x, y, z)
-    correlation_time: list[Positive]  #: T_V = 1 / beta [s] per axis
-    seed: Annotated[int, Field(ge=0)] = 0
-    dt: Positive | None = None  #: sample interval [s]; default T_V / 20 of the fastest axis
+    #: [m/s] per axis (x; x, y; or x, y, z), at most a tenth of the fastest wind
+    sigma: list[Annotated[float, Field(ge=0.0, le=MAX_SPEED / 10.0)]]
+    correlation_time: list[Duration]  #: T_V = 1 / beta [s] per axis
+    seed: Seed = 0
+    dt: Duration | None = None  #: sample interval [s]; default T_V / 20 of the fastest axis
 
     @model_validator(mode="after")
     def _axes(self) -> "Turbulence":

@@ -10,6 +10,8 @@ Every step must exist in the base scenario; a field that is unset (None) there, 
 import copy
 from typing import Any
 
+from flighttrain.errors import did_you_mean
+
 
 class PathError(ValueError):
     """A dotted path that does not address a field of the scenario (one line)."""
@@ -20,7 +22,10 @@ def _step(node: Any, part: str, walked: str) -> tuple[Any, str | int]:
     where = walked or "scenario"
     if isinstance(node, dict):
         if part not in node:
-            raise PathError(f"{where} has no field {part!r}; expected one of {sorted(node)}")
+            raise PathError(
+                f"{where} has no field {part!r}{did_you_mean(part, node)}; expected one of "
+                f"{sorted(node)}"
+            )
         return node[part], part
     if isinstance(node, list):
         if part.lstrip("-").isdigit():
@@ -32,9 +37,10 @@ def _step(node: Any, part: str, walked: str) -> tuple[Any, str | int]:
         if part in names:
             i = names.index(part)
             return node[i], i
+        known = [str(n) for n in names if n is not None]
         raise PathError(
             f"{where} is a list: {part!r} is neither an index nor the name of an item "
-            f"(names: {[n for n in names if n is not None]})"
+            f"(names: {known}){did_you_mean(part, known)}"
         )
     if node is None:
         raise PathError(f"{where} is not set in the base scenario; give it whole in [set] first")

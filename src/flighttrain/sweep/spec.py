@@ -5,18 +5,30 @@ naming the parameter (its dotted path) and the offending value.
 """
 
 import math
-import tomllib
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
-from flighttrain.scenario.load import ScenarioError, _one_line
+from flighttrain.checks import read_text
+from flighttrain.errors import ScenarioError, did_you_mean
+from flighttrain.scenario.load import parse_toml
+from flighttrain.scenario.messages import one_line
+from flighttrain.scenario.types import STRICT, fixed_items
 
 _PRESETS = "flighttrain.sweep.presets"
 
+#: most cases one sweep may expand to: each is validated and held in memory before the
+#: first runs (about 1 ms and 10 kB each); split a bigger study into several sweeps
+MAX_CASES = 100_000
+
 Positive = Annotated[float, Field(gt=0.0)]
+#: [start, stop, num]; start and stop stay integers if given as integers
+RangeSpec = Annotated[
+    tuple[int | float, int | float, Annotated[int, Field(le=MAX_CASES)]],
+    fixed_items(3, "3 items [start, stop, num]"),
+]
 #: user metric names become Parquet columns: a plain identifier
 MetricName = Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
 
@@ -26,7 +38,7 @@ class SweepError(ScenarioError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = STRICT
 
 
 class GridParameter(_Strict):
@@ -35,8 +47,8 @@ class GridParameter(_Strict):
 
     path: str
     values: list[Any] | None = None
-    range: tuple[float, float, int] | None = None
-    log_range: tuple[float, float, int] | None = None
+    range: RangeSpec | None = None
+    log_range: RangeSpec | None = None
 
     @model_validator(mode="after")
     def _one_kind(self) -> "GridParameter":
@@ -62,7 +74,10 @@ class GridParameter(_Strict):
             return list(self.values)
         if self.range is not None:
             start, stop, num = self.range
-            return [start + (stop - start) * k / max(num - 1, 1) for k in range(num)]
+            n = max(num - 1, 1)
+            if isinstance(start, int) and isinstance(stop, int) and (stop - start) % n == 0:
+                return [start + (stop - start) // n * k for k in range(num)]  # an int field's
+            return [start + (stop - start) * k / n for k in range(num)]
         assert self.log_range is not None
         start, stop, num = self.log_range
         ratio = stop / start
@@ -128,7 +143,8 @@ class SweepSpec(_Strict):
     base: str  #: preset name or scenario file (relative to the sweep file)
     seed: Annotated[int, Field(ge=0)] = 0  #: master seed
     combine: Literal["factorial", "zip"] = "factorial"
-    samples: Annotated[int, Field(ge=1)] = 1  #: Monte Carlo cases per grid point
+    #: Monte Carlo cases per grid point
+    samples: Annotated[int, Field(ge=1, le=MAX_CASES)] = 1
     #: "per-case": turbulence and estimator seeds derived from each case's seed;
     #: "base": as in the base scenario (the same realisation in every case)
     scenario_seeds: Literal["per-case", "base"] = "per-case"
@@ -150,7 +166,24 @@ class SweepSpec(_Strict):
         names = [m.name for m in self.metrics.extra]
         if len(set(names)) != len(names):
             raise ValueError(f"metrics.extra: names must be unique, got {names}")
+        if self.n_cases > MAX_CASES:
+            raise ValueError(
+                f"samples = {self.samples} on {self.n_cases // self.samples} grid points make "
+                f"{self.n_cases} cases; a sweep has at most {MAX_CASES} (split the study)"
+            )
         return self
+
+    @property
+    def n_cases(self) -> int:
+        """How many cases the sweep expands to (grid points times samples)."""
+        sizes = [len(g.levels()) for g in self.grid]
+        if not sizes:
+            points = 1
+        elif self.combine == "zip":
+            points = sizes[0]
+        else:
+            points = math.prod(sizes)
+        return points * self.samples
 
     @property
     def parameters(self) -> list[str]:
@@ -161,7 +194,7 @@ class SweepSpec(_Strict):
 def _one_line_naming(err: ValidationError, data: dict[str, Any]) -> str:
     """The loader's one-line message, led by the parameter's path when the error sits in
     a grid or dispersion entry."""
-    msg = _one_line(err)
+    msg = one_line(err, SweepSpec, whole="sweep file")
     loc = err.errors()[0]["loc"]
     if len(loc) >= 2 and loc[0] in ("grid", "dispersion") and isinstance(loc[1], int):
         entries = data.get(str(loc[0]))
@@ -190,22 +223,17 @@ def read_sweep_text(path_or_preset: str | Path) -> tuple[str, Path | None]:
     """The TOML text of a sweep file or preset, and the folder relative paths start from
     (None for a preset)."""
     p = Path(path_or_preset)
-    if p.suffix == ".toml" or p.exists():
-        if not p.is_file():
-            raise SweepError(f"sweep file: {str(p)!r} does not exist")
-        return p.read_text(), p.parent
-    if str(path_or_preset) not in list_sweep_presets():
+    if p.suffix == ".toml" or p.exists() or p.is_symlink() or len(p.parts) > 1:
+        return read_text(p, "sweep file", SweepError), p.parent
+    names = list_sweep_presets()
+    if str(path_or_preset) not in names:
         raise SweepError(
             f"sweep: {str(path_or_preset)!r} is neither a file nor a sweep preset "
-            f"({list_sweep_presets()})"
+            f"({names}){did_you_mean(str(path_or_preset), names)}"
         )
     return resources.files(_PRESETS).joinpath(f"{path_or_preset}.toml").read_text(), None
 
 
 def load_sweep_text(text: str, source: str = "sweep file") -> SweepSpec:
     """Parse sweep TOML text."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise SweepError(f"{source}: not valid TOML ({err})") from None
-    return parse_sweep(data)
+    return parse_sweep(parse_toml(text, source, SweepError))

@@ -11,11 +11,15 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from flighttrain.checks import check_output_file, check_output_folder
 from flighttrain.wind.series import SUFFIXES, WindError
 
 #: default bootstrap replicates of `wind fit` (flighttrain.wind.fit.N_BOOT, not imported
 #: here so that registering the commands does not import scipy)
 N_BOOT = 199
+#: most bootstrap replicates: the interval's quantiles settle long before (docs/wind.md);
+#: each replicate refits the whole record
+MAX_BOOT = 100_000
 
 if TYPE_CHECKING:
     from flighttrain.wind.fit import GMFit
@@ -51,13 +55,15 @@ def _float(text: str, option: str) -> float:
     return value
 
 
-def _int(text: str, option: str, minimum: int) -> int:
+def _int(text: str, option: str, minimum: int, maximum: int | None = None) -> int:
     try:
         value = int(text)
     except ValueError:
         raise WindError(f"{option} {text!r}: not an integer") from None
     if value < minimum:
         raise WindError(f"{option} {value}: must be at least {minimum}")
+    if maximum is not None and value > maximum:
+        raise WindError(f"{option} {value}: must be at most {maximum}")
     return value
 
 
@@ -65,6 +71,7 @@ def _refuse_existing(paths: list[Path], overwrite: bool) -> None:
     for p in paths:
         if p.is_dir():
             raise WindError(f"output: {str(p)!r} is a directory")
+        check_output_file(p, "output", WindError)
         if p.exists() and not overwrite:
             raise WindError(
                 f"output: {str(p)!r} already exists; choose another -o or pass --overwrite"
@@ -194,11 +201,11 @@ def cmd_fit(args: argparse.Namespace) -> int:
     from flighttrain.wind.series import read_series
 
     src = Path(args.file)
-    n_boot = _int(args.bootstrap, "--bootstrap", 1)
+    n_boot = _int(args.bootstrap, "--bootstrap", 1, MAX_BOOT)
     out_dir = Path(args.output) if args.output else None
     png = fit_plot_path(src, out_dir)
-    if out_dir is not None and out_dir.exists() and not out_dir.is_dir():
-        raise WindError(f"-o {str(out_dir)!r}: exists and is not a directory")
+    if out_dir is not None:
+        check_output_folder(out_dir, "-o", WindError)
     if not args.no_plot:
         _refuse_existing([png], args.overwrite)
     series = read_series(src, min_samples=MIN_SAMPLES)

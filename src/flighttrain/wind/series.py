@@ -18,7 +18,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flighttrain import checks
 from flighttrain import csvtable as ct
+from flighttrain.errors import ScenarioError
 
 Array = NDArray[np.float64]
 
@@ -42,7 +44,7 @@ _GAP_RTOL = 1e-3
 _META_PREFIX = "# metadata: "
 
 
-class WindError(ValueError):
+class WindError(ScenarioError):
     """A wind series or wind parameters that cannot be used. The message is one line
     naming the file (if any), the column and the offending row or value."""
 
@@ -297,7 +299,12 @@ def write_csv(series: WindSeries, path: str | Path) -> Path:
     buf.write(_META_PREFIX + json.dumps(_json_safe(series.metadata)) + "\n")
     buf.write(header + "\n")
     np.savetxt(buf, data, fmt="%.17g", delimiter=",")
-    p.write_text(buf.getvalue(), encoding="utf-8")
+    tmp = p.with_name(p.name + ".part")  # renamed into place: a failed write leaves nothing
+    try:
+        tmp.write_text(buf.getvalue(), encoding="utf-8")
+        tmp.replace(p)
+    finally:
+        tmp.unlink(missing_ok=True)
     return p
 
 
@@ -337,8 +344,11 @@ def write_netcdf(series: WindSeries, path: str | Path) -> Path:
         attrs=attrs,
     )
     tmp = p.with_name(p.name + ".part")
-    ds.to_netcdf(tmp, engine="netcdf4")
-    tmp.replace(p)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        tmp.replace(p)
+    finally:
+        tmp.unlink(missing_ok=True)
     return p
 
 
@@ -373,11 +383,10 @@ def read_netcdf(path: str | Path, min_samples: int = 2) -> WindSeries:
 
     p = Path(path)
     name = str(p)
-    if not p.is_file():
-        raise WindError(f"{name}: no such file")
+    checks.check_input_file(p, "wind series file", WindError, head=name)
     try:
         ds = xr.load_dataset(p, decode_times=False, decode_timedelta=False)
-    except (OSError, ValueError) as err:
+    except (OSError, ValueError, RuntimeError) as err:
         raise WindError(f"{name}: not a readable NetCDF file ({type(err).__name__})") from None
     names = [v for v in (NC_TIME, NC_AXES[0]) if v not in ds.variables]
     if names:
