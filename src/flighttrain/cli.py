@@ -4,6 +4,8 @@ Exit codes: 0 success, 1 the run ended incomplete (results kept), 2 bad input.
 """
 
 import argparse
+import contextlib
+import io
 import json
 import sys
 import time
@@ -14,13 +16,13 @@ import xarray as xr
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeRemainingColumn
 
 from flighttrain import __version__
-from flighttrain.api import simulate
+from flighttrain.api import check_ready, run_to_directory
 from flighttrain.fitting.ripstitch import FitError
 from flighttrain.results.io import (
     OutputExistsError,
+    ResultsWriteError,
     check_output_dir,
     prepare_output_dir,
-    write_netcdf,
 )
 from flighttrain.results.summary import format_summary, summarize
 from flighttrain.scenario.load import (
@@ -79,14 +81,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise ScenarioError(str(err).splitlines()[0]) from None
     out = check_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
     progress = _Progress(scenario.solver.t_end, enabled=not args.quiet and sys.stderr.isatty())
-    try:
-        ds = simulate(scenario, progress=progress)
-    finally:
-        progress.close()
-    prepare_output_dir(out, args.overwrite)
-    write_netcdf(ds, out / "result.nc")
-    (out / "scenario.toml").write_text(str(ds.attrs["scenario_toml"]))
-    if not args.no_plots:
+
+    def figures(ds: xr.Dataset, out: Path) -> None:
         from flighttrain.plots import descent, pointing
 
         descent.time_histories(ds, out / "time_histories.png")
@@ -98,6 +94,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
             deployment.sequence(ds, out / "sequence.png")
             deployment.phase_snapshots(ds, out / "phase_snapshots.png")
+
+    try:
+        ds = run_to_directory(
+            scenario, out, overwrite=args.overwrite, progress=progress,
+            figures=None if args.no_plots else figures,
+        )  # fmt: skip
+    finally:
+        progress.close()
     if not args.quiet:
         print(format_summary(summarize(ds)))
         print(f"results in {out}/")
@@ -121,14 +125,8 @@ def _cmd_preset(args: argparse.Namespace) -> int:
 def _cmd_validate(args: argparse.Namespace) -> int:
     """Check the file and everything set up before integration: the compiled model, the
     initial (or float) state and the controller (a target above the camera, say)."""
-    from flighttrain.model.build import build_model
-    from flighttrain.model.control_setup import control_array
-    from flighttrain.model.initial import initial_state
-
-    sc = load_scenario(args.scenario)
-    model = build_model(sc)
-    control_array(model, initial_state(model))
-    print(f"{args.scenario}: valid scenario {sc.name!r}")
+    model = check_ready(load_scenario(args.scenario))
+    print(f"{args.scenario}: valid scenario {model.scenario.name!r}")
     return 0
 
 
@@ -232,13 +230,29 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the `flighttrain` command."""
-    args = _parser().parse_args(argv)
+    usage = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(usage):  # argparse's usage text: only its last line
+            args = _parser().parse_args(argv)
+    except SystemExit as done:
+        lines = usage.getvalue().strip().splitlines()
+        if lines:
+            print(lines[-1] + (" (--help shows the usage)" if done.code == 2 else ""),
+                  file=sys.stderr)  # fmt: skip
+        return int(done.code or 0)
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)
     except (ScenarioError, OutputExistsError, FitError, WindError) as err:
         print(f"flighttrain: error: {err}", file=sys.stderr)
         return 2
+    except ResultsWriteError as err:
+        print(f"flighttrain: error: {err}", file=sys.stderr)
+        return 1
+    except OSError as err:  # a file system fault while writing (figures, tables)
+        where = f" {err.filename!r}" if err.filename else ""
+        print(f"flighttrain: error: cannot write{where}: {err.strerror or err}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("flighttrain: interrupted", file=sys.stderr)
         return 130
