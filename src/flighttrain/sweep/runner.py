@@ -4,6 +4,10 @@ cluster given by its scheduler address, or serially in this process.
 Every record is written to the store as it arrives, so a kill loses at most the cases
 that were running. Rerunning on the same directory skips finished cases (status
 complete or incomplete) and retries failed ones only when asked.
+
+A sweep that is refused leaves nothing behind: the file, every case's scenario and run
+size, the user metrics and the cluster (its scheduler reached) are all checked before
+the sweep directory is created.
 """
 
 import contextlib
@@ -16,6 +20,9 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
+from flighttrain.errors import ScenarioError
+from flighttrain.scenario.load import parse_scenario
+from flighttrain.scenario.preflight import check_scenario, environment_range
 from flighttrain.sweep.cases import Case, expand, resolve_base
 from flighttrain.sweep.metrics import MetricError, extra_metric
 from flighttrain.sweep.spec import SweepError, SweepSpec, load_sweep_text, read_sweep_text
@@ -28,6 +35,10 @@ if TYPE_CHECKING:
 #: fold the per-case parts into the table after this many new records (bounds the
 #: number of small files while keeping each finished case on disk at once)
 CONSOLIDATE_EVERY = 256
+#: how long to wait for a --scheduler to answer [s]
+SCHEDULER_TIMEOUT = 5.0
+#: most local worker processes per core: beyond, they only compete for memory
+MAX_WORKERS_PER_CORE = 4
 
 Record = dict[str, Any]
 
@@ -78,6 +89,27 @@ def _check_strength(spec: SweepSpec, base: dict[str, Any]) -> None:
             raise SweepError(f"metrics.strength: {name!r} names no link of the train ({links})")
 
 
+def _check_cases(cases: list[Case]) -> None:
+    """Each case's run size and altitude range (scenario.preflight), as a single run of
+    it would be checked; the message names the case and its parameters. A file a case
+    names (a wind series) is read when the case runs: one that is missing makes that
+    case fail, recorded, and the others run."""
+    ranges: dict[str, tuple[float, float]] = {}
+
+    def env_range(name: str) -> tuple[float, float]:
+        if name not in ranges:
+            ranges[name] = environment_range(name)
+        return ranges[name]
+
+    for c in cases:
+        try:
+            check_scenario(parse_scenario(c.scenario), env_range, files=False)
+        except ScenarioError as err:
+            where = ", ".join(f"{p} = {v!r}" for p, v in c.params.items())
+            head = f"case {c.index}" + (f" ({where})" if where else "")
+            raise SweepError(f"{head}: {err}") from None
+
+
 def load_sweep(path_or_preset: str | Path) -> Sweep:
     """Read, validate and expand a sweep file or preset; SweepError (one line) on any
     bad path, value, dispersion or grid, before anything runs."""
@@ -85,7 +117,9 @@ def load_sweep(path_or_preset: str | Path) -> Sweep:
     spec = load_sweep_text(text, source=f"sweep file {str(path_or_preset)!r}")
     base = resolve_base(spec, folder)
     _check_strength(spec, base)
-    return Sweep(spec, text, base, expand(spec, base))
+    cases = expand(spec, base)
+    _check_cases(cases)
+    return Sweep(spec, text, base, cases)
 
 
 def check_extra_metrics(sweep: Sweep) -> None:
@@ -149,7 +183,15 @@ def dask_client(scheduler: str | None, workers: int | None) -> Iterator["Client"
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        with Client(scheduler) as client:
+        try:
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, ValueError, TypeError) as err:
+            why = (str(err).strip().splitlines() or [type(err).__name__])[0]
+            raise SweepError(
+                f"--scheduler {scheduler!r}: no Dask scheduler answered within "
+                f"{SCHEDULER_TIMEOUT:g} s ({why})"
+            ) from None
+        with client:
             yield client
         return
     n = workers or os.cpu_count() or 1
@@ -181,15 +223,48 @@ def run_sweep(
     """Run (or resume) `sweep` into directory `out`.
 
     `on_start(total, to_run)` is called once the directory is open and `on_record`
-    with each record as it is stored (a progress bar hooks in there).
+    with each record as it is stored (a progress bar hooks in there). Bad input, a
+    directory that holds something else and an unreachable scheduler raise SweepError
+    before `out` is created or changed.
     """
-    store = CaseStore(out).open(sweep.manifest(), sweep.text)
-    parameters = sweep.spec.parameters
+    _check_workers(workers)
+    manifest = sweep.manifest()
+    store = CaseStore(out).check(manifest)
     todo = _todo(sweep, store, retry_failed)
-    if on_start is not None:
-        on_start(len(sweep.cases), len(todo))
     if todo:
         check_extra_metrics(sweep)
+    with contextlib.ExitStack() as stack:
+        client = None
+        if todo and not serial:  # connected (or started) before anything is written
+            client = stack.enter_context(dask_client(scheduler, workers))
+        store.open(manifest, sweep.text)
+        if on_start is not None:
+            on_start(len(sweep.cases), len(todo))
+        table = _run(sweep, store, todo, client, netcdf, on_record)
+    return Outcome(len(sweep.cases), len(sweep.cases) - len(todo), len(todo), table)
+
+
+def _check_workers(workers: int | None) -> None:
+    cores = os.cpu_count() or 1
+    if workers is not None and not 1 <= workers <= MAX_WORKERS_PER_CORE * cores:
+        raise SweepError(
+            f"--workers {workers}: expected 1 to {MAX_WORKERS_PER_CORE * cores} "
+            f"({MAX_WORKERS_PER_CORE} per core on this machine's {cores})"
+        )
+
+
+def _run(
+    sweep: Sweep,
+    store: CaseStore,
+    todo: list[Case],
+    client: "Client | None",
+    netcdf: bool,
+    on_record: Callable[[Record], None] | None,
+) -> pd.DataFrame:
+    """Run the cases `todo` into the open `store` (serially without a client); return
+    the consolidated table."""
+    out = store.root
+    parameters = sweep.spec.parameters
     nc_dir = None
     if netcdf:
         nc_dir = out / "netcdf"
@@ -208,11 +283,10 @@ def run_sweep(
             on_record(record)
 
     try:
-        if serial:
+        if client is None:
             run_serial(tasks, store_record)
-        elif tasks:
-            with dask_client(scheduler, workers) as client:
-                run_dask(tasks, store_record, client)
+        else:
+            run_dask(tasks, store_record, client)
     finally:
         table = store.consolidate(parameters)
-    return Outcome(len(sweep.cases), len(sweep.cases) - len(todo), len(todo), table)
+    return table

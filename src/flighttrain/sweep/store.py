@@ -21,6 +21,7 @@ from typing import Any
 
 import pandas as pd
 
+from flighttrain.checks import check_output_folder
 from flighttrain.sweep.spec import SweepError
 from flighttrain.sweep.worker import ID_COLUMNS, TIMING_COLUMNS
 
@@ -52,11 +53,13 @@ class CaseStore:
 
     # --- opening -----------------------------------------------------------------------
 
-    def open(self, manifest: dict[str, Any], sweep_text: str) -> "CaseStore":
-        """Create the directory, or check that it holds this same sweep (resume)."""
+    def check(self, manifest: dict[str, Any]) -> "CaseStore":
+        """Refuse (SweepError, one line) a path that cannot be the directory of this
+        sweep: a file, unwritable, another sweep's or a non-empty folder; change nothing."""
+        check_output_folder(self.root, "output", SweepError)
         path = self.root / MANIFEST
         if path.is_file():
-            old = json.loads(path.read_text())
+            old = self._read_manifest(path)
             if old.get("fingerprint") != manifest["fingerprint"]:
                 raise SweepError(
                     f"output: {str(self.root)!r} holds another sweep ({old.get('name')!r} with "
@@ -64,6 +67,21 @@ class CaseStore:
                 )
         elif self.root.exists() and any(self.root.iterdir()):
             raise SweepError(f"output: {str(self.root)!r} is not empty and is not a sweep")
+        return self
+
+    def _read_manifest(self, path: Path) -> dict[str, Any]:
+        try:
+            out = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+            raise SweepError(f"output: {str(path)!r} cannot be read ({err})") from None
+        if not isinstance(out, dict):
+            raise SweepError(f"output: {str(path)!r} is not a sweep manifest")
+        return out
+
+    def open(self, manifest: dict[str, Any], sweep_text: str) -> "CaseStore":
+        """Create the directory, or check that it holds this same sweep (resume)."""
+        self.check(manifest)
+        path = self.root / MANIFEST
         self.parts.mkdir(parents=True, exist_ok=True)
         if not path.is_file():
             (self.root / "sweep.toml").write_text(sweep_text)
@@ -78,8 +96,7 @@ class CaseStore:
         path = self.root / MANIFEST
         if not path.is_file():
             raise SweepError(f"sweep report: {str(self.root)!r} is not a sweep directory")
-        out: dict[str, Any] = json.loads(path.read_text())
-        return out
+        return self._read_manifest(path)
 
     # --- writing -----------------------------------------------------------------------
 
