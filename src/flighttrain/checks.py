@@ -75,7 +75,8 @@ def check_input_file(
 
 
 def _nearest_existing(path: Path) -> Path:
-    p = path.absolute()
+    """The path itself or its nearest ancestor that exists, as the user wrote it."""
+    p = path
     while not os.path.lexists(p) and p != p.parent:
         p = p.parent
     return p

@@ -57,6 +57,13 @@ def counts(sc: Scenario) -> tuple[int, int, int]:
     return nodes, links, states
 
 
+def turbulence_step(sc: Scenario) -> float | None:
+    """The turbulence's sample interval [s] (its default: a twentieth of the shortest
+    correlation time, model.wind_setup), or None without turbulence."""
+    tb = sc.wind.turbulence
+    return None if tb is None else tb.dt or min(tb.correlation_time) / 20.0
+
+
 def run_bytes(sc: Scenario) -> tuple[float, float]:
     """(output samples, estimated peak bytes) of a run of `sc`: its samples times their
     columns times COPIES, plus the turbulence table and the controller's tick log."""
@@ -65,9 +72,8 @@ def run_bytes(sc: Scenario) -> tuple[float, float]:
     nodes, links, states = counts(sc)
     per_sample = 8.0 * (states + _PER_LINK * links + _PER_BODY * nodes)
     total = samples * per_sample * COPIES
-    tb = sc.wind.turbulence
-    if tb is not None:
-        dt = tb.dt or min(tb.correlation_time) / 20.0
+    dt = turbulence_step(sc)
+    if dt is not None:
         total += (solver.t_end / dt + 2.0) * 8.0 * _PER_WIND_SAMPLE
     if sc.control is not None and sc.control.mode == "discrete":
         total += solver.t_end * sc.control.rate * 8.0 * _PER_TICK
@@ -80,10 +86,15 @@ def check_size(sc: Scenario) -> None:
     samples, need = run_bytes(sc)
     s = sc.solver
     nodes, links, _ = counts(sc)
+    extra = ""
+    dt = turbulence_step(sc)
+    if dt is not None:
+        extra += f", turbulence every {dt:g} s"
+    if sc.control is not None and sc.control.mode == "discrete":
+        extra += f", controller ticks at {sc.control.rate:g} Hz"
     check_memory(
         f"solver.t_end = {s.t_end:g} s at solver.output_rate = {s.output_rate:g} Hz "
-        f"({samples:.4g} samples of {nodes} nodes and {links} links, with the wind and "
-        "controller tables)",
+        f"({samples:.4g} samples of {nodes} nodes and {links} links{extra})",
         need,
     )
 

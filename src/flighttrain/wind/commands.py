@@ -69,8 +69,6 @@ def _int(text: str, option: str, minimum: int, maximum: int | None = None) -> in
 
 def _refuse_existing(paths: list[Path], overwrite: bool) -> None:
     for p in paths:
-        if p.is_dir():
-            raise WindError(f"output: {str(p)!r} is a directory")
         check_output_file(p, "output", WindError)
         if p.exists() and not overwrite:
             raise WindError(
