@@ -7,6 +7,7 @@ writing left: `check_output_dir` names it.
 """
 
 import contextlib
+import math
 import os
 import resource
 import shutil
@@ -75,18 +76,47 @@ def prepare_output_dir(path: Path, overwrite: bool) -> Path:
     return path
 
 
-def _why(err: BaseException, folder: Path) -> str:
-    """What made a write fail, in words: the file-size limit or a full disk when one of
-    them is the likely cause (HDF5 reports both only as 'NetCDF: HDF error')."""
-    text = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+#: what a compressed NetCDF file may take beyond its variables' raw bytes (HDF5 metadata
+#: and chunk headers: a few kB for the presets) [bytes], and as a share of them
+_OVERHEAD_BYTES = 2**20
+_OVERHEAD_SHARE = 0.05
+
+
+def _room(folder: Path) -> tuple[float, str]:
+    """How much one file in `folder` may take [bytes] and why: the file-size limit
+    (ulimit -f) or the disk's free space, whichever is smaller."""
     limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    room, why = math.inf, ""
     if limit != resource.RLIM_INFINITY:
-        return f"{text}; the file size limit (ulimit -f) is {format_bytes(limit)}"
+        room, why = float(limit), f"the file size limit (ulimit -f) is {format_bytes(limit)}"
     with contextlib.suppress(OSError):
         free = shutil.disk_usage(folder).free
-        if free < 64 * 2**20:
-            return f"{text}; the disk holding it has {format_bytes(free)} free"
-    return text
+        if free < room:
+            room, why = float(free), f"the disk holding it has {format_bytes(free)} free"
+    return room, why
+
+
+def _check_room(ds: xr.Dataset, path: Path) -> None:
+    """Refuse, before HDF5 touches the disk, a file that cannot fit: a write that fails
+    inside HDF5 leaves its file open in the library (the space of the deleted partial
+    file held until the process ends). Only when room is short is the file encoded in
+    memory to learn its exact size."""
+    room, why = _room(path.parent)
+    if ds.nbytes * (1.0 + _OVERHEAD_SHARE) + _OVERHEAD_BYTES <= room:
+        return
+    size = len(ds.to_netcdf(engine="netcdf4", encoding=_encoding(ds)))
+    if size > room:
+        raise ResultsWriteError(
+            f"writing {str(path)!r} failed: it needs {format_bytes(size)} and {why}", ds
+        )
+
+
+def _why(err: BaseException, folder: Path) -> str:
+    """What made a write fail, in words (HDF5 says only 'NetCDF: HDF error'), with the
+    size limit or the free space when they are short."""
+    text = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+    room, why = _room(folder)
+    return f"{text}; {why}" if why and room < 64 * 2**20 else text
 
 
 def _encoding(ds: xr.Dataset) -> dict[str, dict[str, object]]:
@@ -99,7 +129,9 @@ def _encoding(ds: xr.Dataset) -> dict[str, dict[str, object]]:
 
 def write_netcdf(ds: xr.Dataset, path: Path) -> Path:
     """Write the dataset as NetCDF4 (compressed), via a temporary file renamed into place.
-    A failed write removes the temporary file and raises ResultsWriteError (one line)."""
+    A write that cannot fit or fails removes the temporary file and raises
+    ResultsWriteError (one line)."""
+    _check_room(ds, path)
     tmp = path.with_name(path.name + PART)
     try:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=_encoding(ds))
@@ -119,21 +151,23 @@ def keep_elsewhere(err: ResultsWriteError, name: str) -> ResultsWriteError:
     """After a failed write, try once to save the run in the temporary folder (TMPDIR);
     the returned error's message says where it is, or that this failed too."""
     folder = Path(tempfile.gettempdir())
-    fd, spare = tempfile.mkstemp(prefix=f"flighttrain-{name}-", suffix=".nc", dir=folder)
-    os.close(fd)
-    target = Path(spare)
+    target: Path | None = None
     try:
+        fd, spare = tempfile.mkstemp(prefix=f"flighttrain-{name}-", suffix=".nc", dir=folder)
+        os.close(fd)
+        target = Path(spare)
         write_netcdf(err.dataset, target)
-    except ResultsWriteError as again:
-        target.unlink(missing_ok=True)
+    except (ResultsWriteError, OSError) as again:
+        if target is not None:
+            target.unlink(missing_ok=True)
         reason = str(again).split(" failed: ", 1)[-1]
         return ResultsWriteError(
-            f"{err}; the partial file was removed, and the run could not be kept in "
+            f"{err}; no partial file is left, and the run could not be kept in "
             f"{str(folder)!r} either ({reason})",
             err.dataset,
         )
     return ResultsWriteError(
-        f"{err}; the partial file was removed and the run is kept in {str(target)!r}",
+        f"{err}; no partial file is left, and the run is kept in {str(target)!r}",
         err.dataset,
         target,
     )
