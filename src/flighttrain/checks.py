@@ -142,6 +142,17 @@ def check_output_file(path: Path, what: str, error: type[ValueError] = ScenarioE
     return path
 
 
+def check_times(option: str, times: list[float], t_end: float) -> None:
+    """Times [s] given on the command line (figure snapshots) finite and within the run,
+    [0, t_end]."""
+    for t in times:
+        if not 0.0 <= t <= t_end:
+            raise ScenarioError(
+                f"{option} {','.join(f'{v:g}' for v in times)}: {t:g} is not a time of the "
+                f"run, [0, {t_end:g}] s (solver.t_end)"
+            )
+
+
 # --- memory ---------------------------------------------------------------------------------
 
 

@@ -17,6 +17,7 @@ from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeRemaining
 
 from flighttrain import __version__
 from flighttrain.api import check_ready, run_to_directory
+from flighttrain.checks import check_times
 from flighttrain.fitting.ripstitch import FitError
 from flighttrain.results.io import (
     OutputExistsError,
@@ -80,6 +81,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         except ValueError as err:
             raise ScenarioError(str(err).splitlines()[0]) from None
     out = check_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
+    if args.snapshot_times is not None:
+        check_times("--snapshot-times", args.snapshot_times, scenario.solver.t_end)
     progress = _Progress(scenario.solver.t_end, enabled=not args.quiet and sys.stderr.isatty())
 
     def figures(ds: xr.Dataset, out: Path) -> None:

@@ -289,6 +289,16 @@ CLI_CASES: dict[str, tuple[dict[str, str | bytes], list[str], tuple[str, ...]]] 
         ["run", "s.toml", "--snapshot-times", "a,b"],
         ("--snapshot-times", "expected comma-separated times"),
     ),
+    "snapshot-times-nan": (
+        {"s.toml": PRESET},
+        ["run", "s.toml", "--snapshot-times", "0.1,nan"],
+        ("--snapshot-times 0.1,nan: nan is not a time of the run, [0, 0.5] s",),
+    ),
+    "snapshot-times-negative": (
+        {"s.toml": PRESET},
+        ["run", "s.toml", "--snapshot-times", "0,-5"],
+        ("-5 is not a time of the run",),
+    ),
     "output-parent-is-a-file": (
         {"s.toml": PRESET, "notes": "x"},
         ["run", "s.toml", "-o", "notes/out"],
