@@ -5,11 +5,10 @@ in one line (exit 1), leaves no partial file and keeps the computed run where it
 a refused run leaves an existing output folder exactly as it was."""
 
 import os
-import resource
 import signal
 import subprocess
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -34,23 +33,26 @@ def _tree(root: Path) -> dict[str, bytes]:
     return {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
 
 
-def _limited() -> None:
-    resource.setrlimit(resource.RLIMIT_FSIZE, (LIMIT, LIMIT))
+#: the command with its file-size limit set first (in the child itself: preexec_fn is
+#: not safe in a test process that runs threads)
+LIMITED = f"""
+import resource, sys
+resource.setrlimit(resource.RLIMIT_FSIZE, ({LIMIT}, {LIMIT}))
+from flighttrain.__main__ import main
+sys.exit(main())
+"""
 
 
-def _failed_run(
-    tmp_path: Path, out: Path, spare: Path, preexec: Callable[[], None] | None = None
-) -> list[str]:
-    """`flighttrain run` in a child process (`preexec` run in it first) with TMPDIR =
-    `spare`: it must exit 1 with one line and no traceback; its stderr lines."""
+def _failed_run(tmp_path: Path, out: Path, spare: Path, limited: bool = False) -> list[str]:
+    """`flighttrain run` in a child process (under the file-size limit if `limited`) with
+    TMPDIR = `spare`: it must exit 1 with one line and no traceback; its stderr lines."""
     spare.mkdir()
     argv = ["run", str(_scenario(tmp_path)), "-o", str(out), "--quiet", "--no-plots"]
     proc = subprocess.run(
-        [sys.executable, "-m", "flighttrain", *argv],
+        [sys.executable, *(["-c", LIMITED] if limited else ["-m", "flighttrain"]), *argv],
         capture_output=True,
         text=True,
         timeout=300,
-        preexec_fn=preexec,
         env={**os.environ, "TMPDIR": str(spare)},
     )
     assert proc.returncode == 1
@@ -61,7 +63,7 @@ def _failed_run(
 
 def test_a_file_size_limit_is_one_line_exit_1_and_no_partial_file(tmp_path: Path) -> None:
     out, spare = tmp_path / "out", tmp_path / "tmp"
-    lines = _failed_run(tmp_path, out, spare, _limited)
+    lines = _failed_run(tmp_path, out, spare, limited=True)
     assert f"writing {str(out / 'result.nc')!r} failed" in lines[0]
     assert "it needs 9" in lines[0] and "the file size limit (ulimit -f) is 200 kB" in lines[0]
     assert "no partial file is left" in lines[0]
