@@ -71,8 +71,8 @@ ENV_CASES: dict[str, tuple[str | bytes, tuple[str, ...]]] = {
         ("table.csv: 1 data rows", "at least 2"),
     ),
     "unknown-metadata-key": (
-        edit(TABLE, ("# planet: earth", "# planet: earth\n# g0: 9.8")),
-        ("line 3: unknown metadata key 'g0'",),
+        edit(TABLE, ("# planet: earth", "# planet: earth\n# gO_m_s2: 9.8")),
+        ("line 3: unknown metadata key 'gO_m_s2'; did you mean 'g0_m_s2'?",),
     ),
     "gravity-absurd": (
         edit(TABLE, ("# planet: earth", "# planet: earth\n# g0_m_s2: 1e9")),

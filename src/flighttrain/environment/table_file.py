@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from flighttrain import csvtable as ct
 from flighttrain.constants import specific_gas_constant
 from flighttrain.environment.planets import planet, planets
-from flighttrain.errors import ScenarioError
+from flighttrain.errors import ScenarioError, did_you_mean
 
 Array = NDArray[np.float64]
 
@@ -105,8 +105,9 @@ def _metadata(comments: list[tuple[int, str]], name: str) -> dict[str, tuple[int
         key, value = m.group(1), m.group(2).strip()
         if key not in METADATA_KEYS:
             raise EnvironmentFileError(
-                f"{name}: line {line}: unknown metadata key {key!r} (known: "
-                f"{', '.join(METADATA_KEYS)}); free text needs no 'key:' form"
+                f"{name}: line {line}: unknown metadata key {key!r}"
+                f"{did_you_mean(key, METADATA_KEYS)} (known: {', '.join(METADATA_KEYS)}); "
+                "free text needs no 'key:' form"
             )
         if key in meta:
             raise EnvironmentFileError(
