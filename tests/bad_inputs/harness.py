@@ -17,6 +17,9 @@ import pytest
 
 from flighttrain.cli import main
 
+#: a folder a previous run left, which a refused run with --overwrite must not touch
+KEEP = {"keep/result.nc": b"\x89HDF\r\n\x1a\n earlier results", "keep/notes.txt": "mine\n"}
+
 
 @dataclass(frozen=True)
 class Case:
