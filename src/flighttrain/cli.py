@@ -24,13 +24,14 @@ from rich.progress import (
 )
 
 from flighttrain import __version__
-from flighttrain.api import simulate
+from flighttrain.api import check_ready, run_to_directory
+from flighttrain.checks import check_times
 from flighttrain.fitting.ripstitch import FitError
 from flighttrain.results.io import (
     OutputExistsError,
+    ResultsWriteError,
     check_output_dir,
     prepare_output_dir,
-    write_netcdf,
 )
 from flighttrain.results.summary import format_summary, summarize
 from flighttrain.scenario.load import ScenarioError, load_scenario, preset_text
@@ -112,18 +113,22 @@ def _cmd_run(args: argparse.Namespace) -> int:
         except ValueError as err:
             raise ScenarioError(str(err).splitlines()[0]) from None
     out = check_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
+    if args.snapshot_times is not None:
+        check_times("--snapshot-times", args.snapshot_times, scenario.solver.t_end)
     progress = _Progress(scenario.solver.t_end, enabled=not args.quiet and sys.stderr.isatty())
-    try:
-        ds = simulate(scenario, progress=progress)
-    finally:
-        progress.close()
-    prepare_output_dir(out, args.overwrite)
-    write_netcdf(ds, out / "result.nc")
-    (out / "scenario.toml").write_text(str(ds.attrs["scenario_toml"]))
-    if not args.no_plots:
+
+    def figures(ds: xr.Dataset, out: Path) -> None:
         from flighttrain.plots.run import run_figures
 
         run_figures(ds, out, snapshot_times=args.snapshot_times)
+
+    try:
+        ds = run_to_directory(
+            scenario, out, overwrite=args.overwrite, progress=progress,
+            figures=None if args.no_plots else figures,
+        )  # fmt: skip
+    finally:
+        progress.close()
     if not args.quiet:
         print(format_summary(summarize(ds)))
         print(f"results in {out}/")
@@ -167,14 +172,8 @@ def _cmd_preset_show(args: argparse.Namespace) -> int:
 def _cmd_validate(args: argparse.Namespace) -> int:
     """Check the file and everything set up before integration: the compiled model, the
     initial (or float) state and the controller (a target above the camera, say)."""
-    from flighttrain.model.build import build_model
-    from flighttrain.model.control_setup import control_array
-    from flighttrain.model.initial import initial_state
-
-    sc = load_scenario(args.scenario)
-    model = build_model(sc)
-    control_array(model, initial_state(model))
-    print(f"{args.scenario}: valid scenario {sc.name!r}")
+    model = check_ready(load_scenario(args.scenario))
+    print(f"{args.scenario}: valid scenario {model.scenario.name!r}")
     return 0
 
 
@@ -383,6 +382,13 @@ def main(argv: list[str] | None = None) -> int:
     except (ScenarioError, OutputExistsError, FitError, WindError) as err:
         print(f"flighttrain: error: {err}", file=sys.stderr)
         return 2
+    except ResultsWriteError as err:
+        print(f"flighttrain: error: {err}", file=sys.stderr)
+        return 1
+    except OSError as err:  # a file system fault while writing (figures, tables)
+        where = f" {err.filename!r}" if err.filename else ""
+        print(f"flighttrain: error: cannot write{where}: {err.strerror or err}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("flighttrain: interrupted", file=sys.stderr)
         return 130
