@@ -276,9 +276,9 @@ GEN = [*WIND_ARGS, "--duration", "10", "--no-plot"]
 
 #: name -> (files, command line, pieces of the line)
 CLI_CASES: dict[str, tuple[dict[str, str | bytes], list[str], tuple[str, ...]]] = {
-    "no-command": ({}, [], ("the following arguments are required: command",)),
+    "no-command": ({}, [], ("the following arguments are required: COMMAND",)),
     "unknown-command": ({}, ["rnu"], ("invalid choice: 'rnu'",)),
-    "run-without-scenario": ({}, ["run"], ("flighttrain run: error", "scenario")),
+    "run-without-scenario": ({}, ["run"], ("error: run:", "required: FILE|PRESET")),
     "run-unknown-option": (
         {"s.toml": PRESET},
         ["run", "s.toml", "--fast"],
@@ -337,7 +337,7 @@ CLI_CASES: dict[str, tuple[dict[str, str | bytes], list[str], tuple[str, ...]]] 
     "validate-missing": ({}, ["validate", "nope.toml"], ("'nope.toml'", "does not exist")),
     "validate-folder": ({"d/": ""}, ["validate", "d"], ("'d'", "is a folder")),
     "preset-show-unknown": ({}, ["preset", "show", "pointing"], ("unknown preset 'pointing'",)),
-    "preset-show-without-name": ({}, ["preset", "show"], ("preset show: needs a preset NAME",)),
+    "preset-show-without-name": ({}, ["preset", "show"], ("preset show:", "required: NAME")),
     "preset-bad-action": ({}, ["preset", "delete"], ("invalid choice: 'delete'",)),
     "compare-no-result": (
         {"a/": ""},
@@ -363,14 +363,14 @@ CLI_CASES: dict[str, tuple[dict[str, str | bytes], list[str], tuple[str, ...]]] 
     "sweep-report-without-dir": (
         {},
         ["sweep", "report"],
-        ("sweep report: needs the sweep directory",),
+        ("sweep report:", "required: DIR"),
     ),
     "ripstitch-without-action": (
         {},
         ["ripstitch"],
-        ("the following arguments are required: action",),
+        ("ripstitch:", "the following arguments are required: {fit}"),
     ),
-    "wind-without-action": ({}, ["wind"], ("the following arguments are required: action",)),
+    "wind-without-action": ({}, ["wind"], ("wind:", "the following arguments are required: action")),
     "generate-sigma-nan": (
         {},
         [*edit_argv(GEN, "--sigma", "nan"), "-o", "w.csv"],

@@ -12,7 +12,7 @@ from bad_inputs.harness import KEEP, Case, check_refused, edit
 from flighttrain.scenario.load import preset_text
 
 DESCENT = edit(preset_text("descent-fast"), ("t_end = 200.0", "t_end = 0.5"))
-POINTING = edit(preset_text("pointing-gust"), ("t_end = 30.0", "t_end = 0.5"))
+POINTING = edit(preset_text("pointing-gust-ideal"), ("t_end = 30.0", "t_end = 0.5"))
 DEPLOY = edit(preset_text("mars-deployment"), ("t_end = 1500.0", "t_end = 0.5"))
 PULL = edit(preset_text("ripstitch-pull"), ("t_end = 40.0", "t_end = 0.5"))
 
