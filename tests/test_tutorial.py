@@ -38,9 +38,9 @@ def test_tutorial_runs_as_written(
             exec(compile(body, str(TUTORIAL), "exec"), namespace)
     assert kinds.count("python") == 2 and kinds.count("console") == 2
     out = capsys.readouterr().out
-    # the numbers the page quotes: max swing about 7.6 deg, residual 2.5 deg
+    # the numbers the page quotes: max swing about 46.8 deg, residual 13.5 deg
     row = next(ln for ln in out.splitlines() if ln.strip().startswith("gondola"))
     max_deg, residual_deg = (float(v) for v in row.split()[1:3])
-    assert round(max_deg, 1) == 7.6 and round(residual_deg, 1) == 2.5
+    assert round(max_deg, 1) == 46.8 and round(residual_deg, 1) == 13.5
     assert (tmp_path / "out" / "my-train" / "snapshots.png").is_file()
     assert (tmp_path / "out" / "my-train" / "csv" / "time.csv").is_file()

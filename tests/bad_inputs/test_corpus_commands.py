@@ -370,7 +370,11 @@ CLI_CASES: dict[str, tuple[dict[str, str | bytes], list[str], tuple[str, ...]]] 
         ["ripstitch"],
         ("ripstitch:", "the following arguments are required: {fit}"),
     ),
-    "wind-without-action": ({}, ["wind"], ("wind:", "the following arguments are required: action")),
+    "wind-without-action": (
+        {},
+        ["wind"],
+        ("wind:", "the following arguments are required: action"),
+    ),
     "generate-sigma-nan": (
         {},
         [*edit_argv(GEN, "--sigma", "nan"), "-o", "w.csv"],

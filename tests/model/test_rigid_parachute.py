@@ -77,7 +77,7 @@ def rhs(
     out = np.zeros(lay.PS_SIZE)
 
     def f(t: float, y: Array) -> Array:
-        pc.rates(t, y, 0, pf, *f_attach, atm, wind_tab, t, out)
+        pc.rates(t, y, 0, pf, *f_attach, atm, wind_tab, t, True, out)
         if hold:
             out[0:6] = 0.0
         return out.copy()

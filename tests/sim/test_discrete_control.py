@@ -37,8 +37,10 @@ def pointing(
     estimator: dict[str, Any] | None = None,
     acceleration: str | None = None,
 ) -> Model:
-    """The pointing-gust preset with ideal sensing, shortened and edited."""
+    """The pointing-gust preset with ideal sensing, shortened and edited, in the drag-only
+    model (the step gust then pushes gently, so the loops stay linear)."""
     d = tomllib.loads(preset_text("pointing-gust-ideal"))
+    d["wind"]["fluid_acceleration"] = False
     d["solver"]["t_end"] = t_end
     if output_rate is not None:
         d["solver"]["output_rate"] = output_rate

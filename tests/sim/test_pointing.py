@@ -62,6 +62,12 @@ def test_gust_edges_are_restarts_and_each_segment_reads_its_own_side() -> None:
     assert wind(model.wind, wind_time(3.0, window[(3.0, 30.0)]), 2000.0) == (0.0, 0.0, 0.0)
 
 
+def _paper_model(s: Scenario) -> Scenario:
+    """The paper's model: drag alone, no force of the air's acceleration (so a step gust
+    pushes the balloon through its drag, as in the paper's Figs. 9-10)."""
+    return s.model_copy(update={"wind": s.wind.model_copy(update={"fluid_acceleration": False})})
+
+
 def _with_length(s: Scenario, length: float) -> Scenario:
     train = [
         it.model_copy(update={"length": length}) if isinstance(it, Tether) else it for it in s.train
@@ -71,7 +77,7 @@ def _with_length(s: Scenario, length: float) -> Scenario:
 
 @pytest.fixture(scope="module")
 def tether_pair() -> tuple:
-    long = load_scenario("pointing-tether-length-ideal")
+    long = _paper_model(load_scenario("pointing-tether-length-ideal"))
     return flighttrain.simulate(_with_length(long, 5.0)), flighttrain.simulate(long)
 
 
@@ -85,8 +91,10 @@ def test_longer_tether_gives_smaller_oscillations(tether_pair: tuple) -> None:
 
 def test_pointing_error_after_the_paper_gust_is_within_half_an_arcsecond() -> None:
     # paper Sec. V.B, Fig. 9a: "the pointing angle remains bounded to within 0.5 arcs
-    # after the wind gust has acted" (20 m/s along x for 2 s, 5-m tether)
-    s = summarize(flighttrain.simulate("pointing-gust"))
+    # after the wind gust has acted" (20 m/s along x for 2 s, 5-m tether), in the
+    # paper's model: with the air's acceleration on the balloon the step gust is an
+    # impulse that whips the gondola round (docs/validation.md, S3)
+    s = summarize(flighttrain.simulate(_paper_model(load_scenario("pointing-gust"))))
     assert s.status == "complete"
     assert s.pointing["post_gust_error_arcsec"] < 0.5
 

@@ -9,6 +9,7 @@ import pytest
 
 import flighttrain
 from conftest import make_scenario, point_mass
+from flighttrain.model import layout as lay
 from flighttrain.model.build import build_model
 from flighttrain.model.wind_field import wind
 from flighttrain.scenario.load import load_scenario
@@ -43,8 +44,9 @@ def test_one_minus_cosine_gust_follows_its_formula() -> None:
 def test_turbulence_is_continuous_in_time_from_either_side() -> None:
     base = load_scenario("wind-descent")
     table = build_model(base).wind
-    n = int(table[0])
-    knots = table[3 : 3 + 4 * n].reshape(n, 4)[:, 0]
+    n = int(table[lay.W_NT])
+    rows = table[lay.W_HEADER : lay.W_HEADER + lay.W_TIME_COLS * n].reshape(n, lay.W_TIME_COLS)
+    knots = rows[:, 0]
     for t in knots[1:200:17]:
         left = np.array(wind(table, float(np.nextafter(t, -np.inf)), 1000.0))
         right = np.array(wind(table, float(np.nextafter(t, np.inf)), 1000.0))
@@ -74,7 +76,13 @@ def test_same_seed_same_run_and_another_seed_another() -> None:
 
 
 def _gust_run(restart: bool, max_step: float, max_order: int = 5) -> dict:
+    """The paper's step gust in the drag-only model, where a restart at its edges is a
+    matter of efficiency, not of the physics (with the air's acceleration on, the edges
+    are impulses and must be restarts)."""
     base = load_scenario("pointing-gust-ideal")
+    base = base.model_copy(
+        update={"wind": base.wind.model_copy(update={"fluid_acceleration": False})}
+    )
     solver = base.solver.model_copy(
         update={
             "t_end": 8.0,
@@ -143,3 +151,32 @@ def test_a_measured_series_is_replayed_at_every_aerodynamic_force(tmp_path: Path
     np.testing.assert_allclose(seen[:, 1], -1.0, atol=1e-12)
     # and the drag follows it: the free bob drifts toward -y
     assert ds.node_position.values[-1, 0, 1] < -1e-3
+
+
+def test_with_the_air_s_acceleration_on_the_turbulence_is_c1_and_its_rate_is_its_slope() -> None:
+    """The fluid-acceleration force needs DU/Dt: the time rows are then cubic Hermite
+    pieces through the samples, continuous in value and slope at every knot, and the
+    rate the force reads is the derivative of the wind the drag reads."""
+    from flighttrain.model.wind_field import wind_rate
+
+    base = load_scenario("wind-descent")
+    assert base.wind.fluid_acceleration  # the default
+    table = build_model(base).wind
+    assert table[lay.W_SMOOTH] == 1.0
+    n = int(table[lay.W_NT])
+    rows = table[lay.W_HEADER : lay.W_HEADER + lay.W_TIME_COLS * n].reshape(n, lay.W_TIME_COLS)
+    for t in rows[1:200:17, 0]:
+        left = np.array(wind_rate(table, float(np.nextafter(t, -np.inf)), 1000.0, 0.0))
+        right = np.array(wind_rate(table, float(np.nextafter(t, np.inf)), 1000.0, 0.0))
+        # the rate at a knot from both sides: the shared slope, to the round-off of a
+        # cubic's derivative over one ulp of t (|U''| < 10 m/s^3 here)
+        np.testing.assert_allclose(left, right, atol=1e-9)
+        np.testing.assert_allclose(left, rows[list(rows[:, 0]).index(t), 4:], atol=1e-9)
+    # between knots: the rate is the derivative of the wind (central differences, h^2)
+    for t in (3.31, 7.77, 12.05):
+        h = 1e-5
+        up = np.array(wind(table, t + h, 1000.0))
+        down = np.array(wind(table, t - h, 1000.0))
+        np.testing.assert_allclose(
+            wind_rate(table, t, 1000.0, 0.0), (up - down) / (2 * h), atol=1e-6
+        )

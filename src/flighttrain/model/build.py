@@ -68,6 +68,8 @@ class Model:
     deployed_l0: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     #: rigid parachute parameters (model.layout PF_*, then its table), empty without one
     par_f: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    #: switches of the optional forces (model.layout FL_*)
+    flags: NDArray[np.float64] = field(default_factory=lambda: np.zeros(lay.FL_COLS))
 
     @property
     def rigid(self) -> bool:
@@ -113,6 +115,7 @@ class Model:
             gon_f=self.gon_f,
             ctl_f=self.ctl_f if ctl_f is None else ctl_f,
             par_f=self.par_f,
+            flags=self.flags,
             # a segment ending at a jump (gust edge, command step) reads its left limit
             wwin=np.array([wwin[0], np.nextafter(wwin[1], -np.inf)], dtype=float),
             ev_i=np.ascontiguousarray(ev_i, dtype=np.int64).reshape(-1, lay.EV_COLS),
@@ -128,13 +131,14 @@ class Model:
 
 
 def _node_row(
-    mass: float, cds: float = 0.0, addvol: float = 0.0, fixed: bool = False
+    mass: float, cds: float = 0.0, addvol: float = 0.0, fixed: bool = False, volume: float = 0.0
 ) -> list[float]:
     row = [0.0] * lay.N_COLS
     row[lay.N_MASS] = mass
     row[lay.N_CDS] = cds
     row[lay.N_ADDVOL] = addvol
     row[lay.N_FIXED] = 1.0 if fixed else 0.0
+    row[lay.N_VOLUME] = volume
     return row
 
 
@@ -144,7 +148,8 @@ def _body_row(
     if isinstance(body, RigidGondola | RigidParachute):
         return _node_row(0.0)  # its masses and drag live in gon_f / par_f
     if isinstance(body, PointMass):
-        return _node_row(body.mass, body.drag_area)
+        v = body.volume
+        return _node_row(body.mass, body.drag_area, body.added_mass_coefficient * v, volume=v)
     if isinstance(body, Parachute):
         area = math.pi * body.radius**2
         addvol = body.added_mass_coefficient * 4.0 / 3.0 * math.pi * body.radius**3
@@ -365,7 +370,15 @@ def build_model(scenario: Scenario) -> Model:
         anchor_schedule=schedule,
         deployed_l0=np.array(ch.deployed_l0, dtype=float),
         par_f=par_f,
+        flags=_flags(scenario),
     )
+
+
+def _flags(scenario: Scenario) -> NDArray[np.float64]:
+    """The switches of the optional forces (model.layout FL_*)."""
+    flags = np.zeros(lay.FL_COLS)
+    flags[lay.FL_FLUID_ACCELERATION] = 1.0 if scenario.wind.fluid_acceleration else 0.0
+    return flags
 
 
 def _anchor_schedule(

@@ -33,7 +33,7 @@ from flighttrain.model import gondola as gd
 from flighttrain.model import layout as lay
 from flighttrain.physics import quaternion as quat
 from flighttrain.physics import vector as vec3
-from flighttrain.physics.jit import jit
+from flighttrain.physics.jit import jit, jit_inline
 
 #: fraction of the wheel speed range over which the motor torque fades to zero
 SPEED_TAPER = 0.05
@@ -205,7 +205,7 @@ def applied_torques(
         gen[9 + i] = tau
 
 
-@jit
+@jit_inline
 def commanded_torques(
     tc: float,
     y: NDArray[np.float64],

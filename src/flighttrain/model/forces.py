@@ -26,6 +26,7 @@ from flighttrain.model.layout import (
     B_SR,
     BI_NODE,
     BI_PHASE,
+    FL_FLUID_ACCELERATION,
     GF_DRAG_AREA,
     GW_CMD,
     GW_GEN,
@@ -56,18 +57,22 @@ from flighttrain.model.layout import (
     N_FIXED,
     N_MASS,
     N_SPEEDS,
+    N_VOLUME,
     PS_SIZE,
+    WK_FLUID,
     WK_MASS,
+    WK_PHASE_RATE,
     Core,
 )
 from flighttrain.model.lookup import atmosphere
 from flighttrain.model.parachute import attachment as chute_attachment
+from flighttrain.model.parachute import fluid_jump as chute_fluid_jump
 from flighttrain.model.parachute import rates as chute_rates
-from flighttrain.model.wind_field import wind
+from flighttrain.model.wind_field import wind, wind_jump, wind_rate
 from flighttrain.physics import ripstitch as rip
 from flighttrain.physics.aero import cylinder_normal_drag, quadratic_drag
 from flighttrain.physics.balloon import buoyancy, shedding_force_magnitude, shedding_frequency
-from flighttrain.physics.jit import jit
+from flighttrain.physics.jit import jit, jit_inline
 from flighttrain.physics.tether import tension, tension_raw
 
 Vec3 = tuple[float, float, float]
@@ -140,24 +145,52 @@ def link_tension(
     return tension_raw(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
 
 
-@jit
+@jit_inline
 def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
-    """Fill core.work with every node's force [N] (columns WK_FORCE..+2) and inertial
-    mass [kg] (WK_MASS), and after the nodes, each balloon's shedding phase rate [rad/s]
-    (WK_PHASE_RATE), at state y (as the links see it: see `attachment_copy`).
+    """Fill core.work with every node's force [N] (columns WK_FORCE..+2), inertial mass
+    [kg] (WK_MASS) and the mass the flow's acceleration drives (WK_FLUID), and after the
+    nodes each balloon's shedding phase rate [rad/s] (WK_PHASE_RATE), at state y (as the
+    links see it: see `attachment_copy`).
 
     The wind is read at t clamped to the segment window core.wwin = (t_start, the float
     just below t_stop), see `Model.core`: a segment that ends at a gust edge sees the
     wind's left limit there, the next one its right limit, so no step straddles the jump.
     """
-    node_f, node_off, link_i, link_f = core.node_f, core.node_off, core.link_i, core.link_f
-    bal_i, bal_f, infl, atm, wind_tab = core.bal_i, core.bal_f, core.infl, core.atm, core.wind
-    n_nodes = node_f.shape[0]
-    force = core.work[:n_nodes, :3]
-    mass = core.work[:n_nodes, WK_MASS]
-    phase_rate = core.work[n_nodes:, 0]
     tw = wind_time(t, core.wwin)
-    # point masses: gravity (paper Eq. 3, W_i), quadratic drag, optional apparent mass
+    accelerating = core.flags[FL_FLUID_ACCELERATION] != 0.0
+    node_f, node_off, atm, wind_tab, work = (
+        core.node_f,
+        core.node_off,
+        core.atm,
+        core.wind,
+        core.work,
+    )
+    _point_forces(y, tw, node_f, node_off, atm, wind_tab, accelerating, work)
+    _balloon_forces(
+        t, y, tw, node_off, core.bal_i, core.bal_f, core.infl, atm, wind_tab, accelerating,
+        work, node_f.shape[0],
+    )  # fmt: skip
+    _link_forces(y, tw, node_off, core.link_i, core.link_f, atm, wind_tab, work)
+
+
+@jit
+def _point_forces(
+    y: NDArray[np.float64],
+    tw: float,
+    node_f: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    accelerating: bool,
+    work: NDArray[np.float64],
+) -> None:
+    """Every node as a point mass: gravity (paper Eq. 3, W_i), quadratic drag, optional
+    apparent mass, the buoyancy of a displaced volume, the flow's acceleration (into
+    work, `assemble`'s columns)."""
+    n_nodes = node_f.shape[0]
+    force = work[:n_nodes, :3]
+    mass = work[:n_nodes, WK_MASS]
+    fluid = work[:n_nodes, WK_FLUID]
     for i in range(n_nodes):
         o = node_off[i]
         ux, uy, uz = wind(wind_tab, tw, y[o + 2])
@@ -173,11 +206,40 @@ def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
         force[i, 1] = fy - m_add_rate * vy
         force[i, 2] = fz - m_add_rate * vz - m * g
         mass[i] = m + m_add
-    # balloons: buoyancy, gas weight, drag, vortex shedding, added-mass rate (Sec. II.A)
+        fluid[i] = 0.0
+        if node_f[i, N_VOLUME] > 0.0:
+            force[i, 2] += buoyancy(rho, node_f[i, N_VOLUME], g)
+        if accelerating:
+            fluid[i] = rho * node_f[i, N_VOLUME] + m_add
+            if fluid[i] > 0.0:
+                _fluid_force(force, i, fluid[i], wind_tab, tw, y[o + 2], y[o + 5])
+
+
+@jit
+def _balloon_forces(
+    t: float,
+    y: NDArray[np.float64],
+    tw: float,
+    node_off: NDArray[np.int64],
+    bal_i: NDArray[np.int64],
+    bal_f: NDArray[np.float64],
+    infl: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    accelerating: bool,
+    work: NDArray[np.float64],
+    n_nodes: int,
+) -> None:
+    """Balloons: buoyancy, gas weight, drag, vortex shedding, added-mass rate (paper
+    Sec. II.A), the flow's acceleration; and each shedding phase's rate (into work)."""
+    force = work[:n_nodes, :3]
+    mass = work[:n_nodes, WK_MASS]
+    fluid = work[:n_nodes, WK_FLUID]
+    phase_rate = work[n_nodes:, WK_PHASE_RATE]
     for b in range(bal_i.shape[0]):
         i = bal_i[b, BI_NODE]
         o = node_off[i]
-        radius, volume, _, m_in, m_grav, _, m_add_rate, rho, intake, g = balloon_properties(
+        radius, volume, _, m_in, m_grav, m_add, m_add_rate, rho, intake, g = balloon_properties(
             t, y[o + 2], y[o + 5], bal_i[b], bal_f[b], infl, atm
         )
         ux, uy, uz = wind(wind_tab, tw, y[o + 2])
@@ -208,7 +270,27 @@ def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
         force[i, 1] += fy + sy - mdot * vy
         force[i, 2] += fz + sz - mdot * vz + buoyancy(rho, volume, g) - m_grav * g
         mass[i] += m_in
-    # links: unilateral viscoelastic tension (paper after Eq. 3) and cross-flow drag
+        if accelerating:
+            # rho V (1 + C_a): the displaced air and the added mass
+            m_fluid = rho * volume + m_add
+            fluid[i] += m_fluid
+            _fluid_force(force, i, m_fluid, wind_tab, tw, y[o + 2], y[o + 5])
+
+
+@jit
+def _link_forces(
+    y: NDArray[np.float64],
+    tw: float,
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    link_f: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    work: NDArray[np.float64],
+) -> None:
+    """Links: unilateral viscoelastic tension (paper after Eq. 3) and cross-flow drag
+    (into work)."""
+    force = work[: node_off.shape[0], :3]
     for j in range(link_i.shape[0]):
         if link_f[j, L_ACTIVE] == 0.0:
             continue
@@ -244,6 +326,26 @@ def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
 
 
 @jit
+def _fluid_force(
+    force: NDArray[np.float64],
+    i: int,
+    m_fluid: float,
+    wind_tab: NDArray[np.float64],
+    tw: float,
+    z: float,
+    vz: float,
+) -> None:
+    """Add the force of the wind's acceleration on node i: rho (V + V_a) DU/Dt [N], the
+    Froude-Krylov (pressure-gradient) force on the displaced air and the added mass's
+    share, DU/Dt followed along the node (Newman, Marine Hydrodynamics, 1977, sec. 4.13;
+    Morison's equation). m_fluid = rho (V + V_a) [kg]."""
+    ax, ay, az = wind_rate(wind_tab, tw, z, vz)
+    force[i, 0] += m_fluid * ax
+    force[i, 1] += m_fluid * ay
+    force[i, 2] += m_fluid * az
+
+
+@jit
 def attachment_copy(
     y: NDArray[np.float64],
     ya: NDArray[np.float64],
@@ -268,7 +370,7 @@ def attachment_copy(
             ya[o + k] = c[k]
 
 
-@jit
+@jit_inline
 def link_view(y: NDArray[np.float64], core: Core) -> NDArray[np.float64]:
     """y as the links see it (`attachment_copy` into core.ya), or y itself when the
     train has no rigid end body."""
@@ -287,34 +389,47 @@ def wind_time(t: float, wwin: NDArray[np.float64]) -> float:
 
 
 @jit
-def gondola_loads(t: float, y: NDArray[np.float64], core: Core) -> tuple[Vec3, float]:
-    """(drag at G+ [N], gravity g [m/s^2]) of the rigid gondola at (t, y)."""
-    o = core.node_off[0]
-    _, _, rho, _, _, _, g = atmosphere(core.atm, y[o + 2])
-    ux, uy, uz = wind(core.wind, wind_time(t, core.wwin), y[o + 2])
-    fd = quadratic_drag(rho, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz, core.gon_f[GF_DRAG_AREA])
+def gondola_loads(
+    tw: float,
+    y: NDArray[np.float64],
+    o: int,
+    gon_f: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+) -> tuple[Vec3, float]:
+    """(drag at G+ [N], gravity g [m/s^2]) of the rigid gondola whose block starts at
+    y[o], the wind read at tw [s]."""
+    _, _, rho, _, _, _, g = atmosphere(atm, y[o + 2])
+    ux, uy, uz = wind(wind_tab, tw, y[o + 2])
+    fd = quadratic_drag(rho, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz, gon_f[GF_DRAG_AREA])
     return fd, g
 
 
 @jit
 def rigid_gondola_rates(
-    t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], f_attach: Vec3, core: Core
+    tw: float,
+    y: NDArray[np.float64],
+    ydot: NDArray[np.float64],
+    o: int,
+    f_attach: Vec3,
+    gon_f: NDArray[np.float64],
+    ctl_f: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    wind_tab: NDArray[np.float64],
+    gw: NDArray[np.float64],
 ) -> None:
-    """Rates of the rigid gondola block (node 0): gravity and drag at G+, the tether
-    force f_attach [N] at H1, the motor torques the controller commands, after the
-    actuator limits (paper Eq. 1-3, 7)."""
-    o = core.node_off[0]
-    fd, g = gondola_loads(t, y, core)
-    gw = core.gw
+    """Rates of the rigid gondola block at y[o] (node 0): gravity and drag at G+, the
+    tether force f_attach [N] at H1, the motor torques the controller commands, after
+    the actuator limits (paper Eq. 1-3, 7). The wind and the controller read the
+    clamped time tw [s] (a command step is a restart, like a gust edge)."""
+    fd, g = gondola_loads(tw, y, o, gon_f, atm, wind_tab)
     cmd = gw[GW_CMD, :5]
-    # a command step is a restart, like a gust edge: the controller reads the clamped t
-    tc = wind_time(t, core.wwin)
-    commanded_torques(tc, y, o, f_attach, fd, g, core.gon_f, core.ctl_f, gw, cmd)
+    commanded_torques(tw, y, o, f_attach, fd, g, gon_f, ctl_f, gw, cmd)
     gen = gw[GW_GEN]
-    applied_torques(y, o, core.gon_f, cmd, gen)
+    applied_torques(y, o, gon_f, cmd, gen)
     sys = gw[:GW_ROWS]
     solve_speeds(sys, gen, gw[GW_MWORK : GW_MWORK + N_SPEEDS])
-    write_rates(y, o, core.gon_f, sys, ydot)
+    write_rates(y, o, gon_f, sys, ydot)
 
 
 @jit
@@ -337,7 +452,10 @@ def rhs(t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], core: Core)
     first = 0
     if rigid:
         f_att = (force[0, 0], force[0, 1], force[0, 2])
-        rigid_gondola_rates(t, y, ydot, f_att, core)
+        rigid_gondola_rates(
+            wind_time(t, core.wwin), y, ydot, node_off[0], f_att, core.gon_f, core.ctl_f,
+            core.atm, core.wind, core.gw,
+        )  # fmt: skip
         first = 1
     last = n_nodes
     if rigid_top:
@@ -349,7 +467,10 @@ def rhs(t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], core: Core)
             for k in range(PS_SIZE):
                 ydot[o_top + k] = 0.0
         else:
-            chute_rates(t, y, o_top, core.par_f, fx, fy, fz, core.atm, core.wind, tw, ydot)
+            chute_rates(
+                t, y, o_top, core.par_f, fx, fy, fz, core.atm, core.wind, tw,
+                core.flags[FL_FLUID_ACCELERATION] != 0.0, ydot,
+            )  # fmt: skip
     for i in range(first, last):
         o = node_off[i]
         for k in range(3):
@@ -371,9 +492,9 @@ def commanded(t: float, y: NDArray[np.float64], core: Core, cmd: NDArray[np.floa
     force = core.work[:, :3]
     assemble(t, link_view(y, core), core)
     f_att = (force[0, 0], force[0, 1], force[0, 2])
-    fd, g = gondola_loads(t, y, core)
     tc = wind_time(t, core.wwin)
     o = core.node_off[0]
+    fd, g = gondola_loads(tc, y, o, core.gon_f, core.atm, core.wind)
     commanded_torques(tc, y, o, f_att, fd, g, core.gon_f, core.ctl_f, core.gw, cmd)
 
 
@@ -388,3 +509,37 @@ def gondola_accelerations(
     sys = core.gw[:GW_ROWS]
     a_c = camera_acceleration(y, o, core.gon_f, sys, sys[GW_U])
     return (ydot[o + 3], ydot[o + 4], ydot[o + 5]), a_c
+
+
+@jit
+def gust_jump(t: float, y: NDArray[np.float64], core: Core) -> float:
+    """At a rectangular gust edge at t [s], where the wind jumps by dU = U(t) - U(t-):
+    the velocity jump of every free body with a volume, in place in y, and the largest
+    [m/s]. The flow's acceleration is then an impulse rho (V + V_a) dU, which only the
+    body's inertial mass m + rho V_a takes up in that instant (the links' forces are
+    finite), so dv = dU rho (V + V_a) / (m + rho V_a) (Newman, Marine Hydrodynamics,
+    1977, sec. 4.13, integrated over the edge): the air's velocity for a neutrally
+    buoyant body, (1 + C_a) / C_a times it for a massless one."""
+    if core.flags[FL_FLUID_ACCELERATION] == 0.0:
+        return 0.0
+    du = wind_jump(core.wind, wind_time(t, core.wwin))
+    if du[0] == 0.0 and du[1] == 0.0 and du[2] == 0.0:
+        return 0.0
+    node_f, node_off = core.node_f, core.node_off
+    n = node_f.shape[0]
+    rigid, rigid_top = core.gon_f.shape[0] > 0, core.par_f.shape[0] > 0
+    assemble(t, link_view(y, core), core)
+    mass, fluid = core.work[:n, WK_MASS], core.work[:n, WK_FLUID]
+    biggest = 0.0
+    for i in range(n):
+        if node_f[i, N_FIXED] != 0.0 or (rigid and i == 0) or (rigid_top and i == n - 1):
+            continue
+        k = fluid[i] / mass[i] if mass[i] > 0.0 else 0.0
+        if k > 0.0:
+            o = node_off[i]
+            for c in range(3):
+                y[o + 3 + c] += k * du[c]
+            biggest = max(biggest, k * math.sqrt(du[0] ** 2 + du[1] ** 2 + du[2] ** 2))
+    if rigid_top and node_f[n - 1, N_FIXED] == 0.0:
+        biggest = max(biggest, chute_fluid_jump(y, node_off[n - 1], core.par_f, core.atm, du))
+    return biggest

@@ -41,7 +41,7 @@ I2 = Annotated[NDArray[np.int64], Kind("i8", 2)]
 class Core(NamedTuple):
     """The numeric core's arrays for one segment of a run (`model.build.Model.core`).
 
-    Built once per run: node_off, link_i, bal_i, infl, atm, wind, gon_f, par_f.
+    Built once per run: node_off, link_i, bal_i, infl, atm, wind, gon_f, par_f, flags.
     Changed by the driver between segments (events, the timeline, the controller):
     node_f, link_f, bal_f, ctl_f, wwin, ev_i, ev_v. Scratch (any content on entry,
     never read back by a caller): work, ya, gw.
@@ -59,6 +59,7 @@ class Core(NamedTuple):
     gon_f: F1  #: (GF_COLS,) rigid gondola parameters, columns GF_*; (0,) without one
     ctl_f: F1  #: (CF_COLS,) controller parameters and held torques, columns CF_*
     par_f: F1  #: rigid parachute: (PF_COLS + 4 PF_NTAB,) columns PF_*, then its table
+    flags: F1  #: (FL_COLS,) switches of the model's optional forces, columns FL_*
     wwin: F1  #: (2,) the segment's wind window [s]: t is clamped into it for the wind
     ev_i: I2  #: (n_events, EV_COLS) the segment's watched events, columns EV_*
     ev_v: F1  #: (n_events,) each event's threshold [units of its kind]
@@ -72,7 +73,8 @@ N_MASS = 0  #: physical mass, incl. lumped tether halves [kg]
 N_CDS = 1  #: drag area C_D S [m^2]
 N_ADDVOL = 2  #: added-mass volume k_a V, added mass = rho * this [m^3]
 N_FIXED = 3  #: 1.0: prescribed constant velocity (anchor, landed part), 0.0: free
-N_COLS = 4
+N_VOLUME = 4  #: displaced volume V (buoyancy rho V g, fluid acceleration) [m^3]
+N_COLS = 5
 
 # --- link_i (int64) --------------------------------------------------------------------
 LI_LOWER = 0  #: node index of the lower end
@@ -148,8 +150,10 @@ A_LNRHO = 2
 W_NT = 0  #: number of time rows (t [s], U_x, U_y, U_z [m/s])
 W_NG = 1  #: number of 1-cosine gust rows (start [s], duration [s], speed [m/s], d_x, d_y, d_z)
 W_NP = 2  #: number of profile rows (z [m], U_x, U_y [m/s])
-W_HEADER = 3
-W_TIME_COLS = 4
+W_SMOOTH = 3  #: 0: time rows linear in t; 1: cubic Hermite (C1) with their slopes
+W_HEADER = 4
+#: time rows (t [s], U_x, U_y, U_z [m/s], dU_x/dt, dU_y/dt, dU_z/dt [m/s^2])
+W_TIME_COLS = 7
 W_GUST_COLS = 6
 W_PROFILE_COLS = 3
 
@@ -219,6 +223,12 @@ PF_QUAT_GAIN = 14  #: norm stabilisation k (1 - |q|^2) q in dq/dt [1/s]
 PF_NTAB = 15  #: number of coefficient rows (alpha [rad], C_T, C_N, C_m) from PF_COLS
 PF_COLS = 16
 
+# --- flags: switches of optional forces (1.0 on, 0.0 off) -----------------------------
+#: the fluid-acceleration force rho (V + V_a) DU/Dt on every body with a volume, and the
+#: velocity jump of a rectangular gust edge (model.forces, docs/model.md)
+FL_FLUID_ACCELERATION = 0
+FL_COLS = 1
+
 # --- ev_i (int64): one watched event per row (sim.events) ------------------------------
 EV_KIND = 0  #: what is watched (sim.events: ALTITUDE, LINK_TENSION, ...)
 EV_A = 1  #: first node or link index
@@ -228,8 +238,9 @@ EV_COLS = 3
 # --- work (scratch of model.forces.assemble) -------------------------------------------
 WK_FORCE = 0  #: rows 0..n_nodes-1, columns 0-2: the node's force [N]
 WK_MASS = 3  #: rows 0..n_nodes-1: its inertial mass [kg]
+WK_FLUID = 4  #: rows 0..n_nodes-1: the mass the flow's acceleration drives, rho (V + V_a) [kg]
 WK_PHASE_RATE = 0  #: rows n_nodes + b: balloon b's shedding phase rate [rad/s]
-WK_COLS = 4
+WK_COLS = 5
 
 # --- gw (scratch of the rigid gondola, model.gondola and model.forces) -----------------
 GW_M = 0  #: rows 0-10: mass matrix

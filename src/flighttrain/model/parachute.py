@@ -58,7 +58,7 @@ from flighttrain.model.layout import (
     PS_VEL,
 )
 from flighttrain.model.lookup import atmosphere
-from flighttrain.model.wind_field import wind
+from flighttrain.model.wind_field import wind, wind_rate
 from flighttrain.physics import quaternion as quat
 from flighttrain.physics.jit import jit
 from flighttrain.physics.parachute_aero import (
@@ -186,9 +186,12 @@ def rates(
     atm: NDArray[np.float64],
     wind_tab: NDArray[np.float64],
     tw: float,
+    fluid: bool,
     ydot: NDArray[np.float64],
 ) -> None:
-    """Write the 13 rates of the block at y[o] into ydot[o:o+13] (module doc).
+    """Write the 13 rates of the block at y[o] into ydot[o:o+13] (module doc); `fluid`:
+    with the force of the wind's acceleration on the added mass, A R^T DU/Dt (a canopy
+    displaces no volume of its own: its enclosed air is in A).
 
     f_attach: the riser's force on the confluence point, N components [N]; atm: the
     atmosphere table (model.lookup), wind_tab: the wind (model.wind_field), read at time
@@ -232,6 +235,9 @@ def rates(
         fy + fa[1] + grav[1] - dlnr_dt * p_f[1] + a_n * w_vr[1] - w_pf[1],
         fz + fa[2] + grav[2] - dlnr_dt * p_f[2] + a_t * w_vr[2] - w_pf[2],
     )
+    if fluid:
+        du = _to_p(q, wind_rate(wind_tab, tw, y[o + 2], y[o + 5]))
+        force = (force[0] + a_n * du[0], force[1] + a_n * du[1], force[2] + a_t * du[2])
     acc = _to_n(q, (force[0] / (mass + a_n), force[1] / (mass + a_n), force[2] / (mass + a_t)))
 
     inertia = (pf[PF_JT] + j_a, pf[PF_JT] + j_a, pf[PF_JAX])
@@ -254,3 +260,26 @@ def rates(
     drift = pf[PF_QUAT_GAIN] * (1.0 - norm2)
     for k in range(4):
         ydot[o + PS_QUAT + k] = dq[k] + drift * q_raw[k]
+
+
+@jit
+def fluid_jump(
+    y: NDArray[np.float64],
+    o: int,
+    pf: NDArray[np.float64],
+    atm: NDArray[np.float64],
+    du: tuple[float, float, float],
+) -> float:
+    """The velocity jump of the parachute at a gust edge where the wind jumps by du (N)
+    [m/s], in place in y: per P axis, the added mass's share a / (m + a) of the jump
+    (model.forces.gust_jump); returns its size."""
+    q = _attitude(y, o)
+    rho = atmosphere(atm, y[o + 2])[2]
+    radius = pf[PF_RADIUS]
+    vol = 4.0 / 3.0 * math.pi * radius * radius * radius
+    a_n, a_t, m = pf[PF_KN] * rho * vol, pf[PF_KA] * rho * vol, pf[PF_MASS]
+    dp = _to_p(q, du)
+    dv = _to_n(q, (a_n / (m + a_n) * dp[0], a_n / (m + a_n) * dp[1], a_t / (m + a_t) * dp[2]))
+    for k in range(3):
+        y[o + PS_VEL + k] += dv[k]
+    return math.sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2])

@@ -64,7 +64,9 @@ def wind_table(wind: Wind, t_end: float) -> tuple[NDArray[np.float64], list[floa
 
     The time rows sum the rectangular gusts, the turbulence and a replayed series on
     the union of their knots, so linear interpolation between rows is exact for the sum;
-    a rectangular edge is a pair of rows at one time (left then right value)."""
+    a rectangular edge is a pair of rows at one time (left then right value). With the
+    fluid-acceleration force on, the rows are interpolated by C1 cubic Hermite pieces
+    instead (model.wind_field), through the same values."""
     rect = [g for g in wind.gusts if g.shape == "rectangular"]
     jumps = sorted({e for g in rect for e in (g.start, g.start + g.duration)})
     edges = sorted({e for g in wind.gusts for e in (g.start, g.start + g.duration)})
@@ -89,6 +91,8 @@ def wind_table(wind: Wind, t_end: float) -> tuple[NDArray[np.float64], list[floa
         np.array(rows, dtype=float).reshape(-1, 4),
         np.array(gusts, dtype=float).reshape(-1, 6),
         _profile_rows(wind.mean),
+        # a bounded, continuous DU/Dt for the fluid-acceleration force (docs/model.md)
+        smooth=wind.fluid_acceleration,
     )
     assert math.isfinite(float(table.sum()))
     return table, edges

@@ -47,3 +47,15 @@ def jit(fn: F) -> F:
     A call releases the GIL (it touches no Python object), so runs in threads, such as a
     Dask worker's, integrate in parallel."""
     return cast(F, numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy")(fn))
+
+
+def jit_inline(fn: F) -> F:
+    """`jit`, and inlined into each caller at Numba's IR level, for a function called once
+    per right-hand side whose arguments cost more to pass than its body takes to run
+    (the commanded torques: 0.1 us of the gondola's 1.2 us)."""
+    return cast(
+        F,
+        numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", inline="always")(
+            fn
+        ),
+    )

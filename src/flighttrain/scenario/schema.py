@@ -55,6 +55,7 @@ from flighttrain.scenario.types import (
     Time,
     Torque,
     Vector3,
+    VolumeOrZero,
 )
 from flighttrain.scenario.wind_schema import Gust as Gust
 from flighttrain.scenario.wind_schema import MeanWind as MeanWind
@@ -76,6 +77,10 @@ class PointMass(_Strict):
     name: str
     mass: Mass  #: [kg]
     drag_area: DragArea = 0.0  #: C_D S [m^2]
+    #: displaced volume [m^3]: buoyancy rho V g and the fluid-acceleration force
+    volume: VolumeOrZero = 0.0
+    #: added-mass coefficient C_a: added mass C_a rho V (0.5 a sphere) [-]
+    added_mass_coefficient: CoefficientOrZero = 0.0
 
 
 def _spd(m: Matrix3) -> Matrix3:
@@ -561,6 +566,12 @@ class Scenario(_Strict):
         rigid = isinstance(items[0], RigidGondola)
         if self.control is not None and not rigid:
             raise ValueError("control: needs a rigid_gondola at the bottom of the train")
+        rectangular = any(g.shape == "rectangular" for g in self.wind.gusts)
+        if rectangular and self.wind.fluid_acceleration and not self.solver.restart_at_jumps:
+            raise ValueError(
+                "solver.restart_at_jumps = false: with wind.fluid_acceleration a rectangular "
+                "gust edge is an impulse applied at a restart; turn one of them off"
+            )
         if self.initial.altitude == "float":
             if not isinstance(items[-1], Balloon):
                 raise ValueError('initial.altitude = "float": the balloon must be the top body')

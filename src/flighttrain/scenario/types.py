@@ -56,6 +56,8 @@ MassOrZero = Annotated[float, Field(ge=0.0, le=MAX_MASS)]  #: [kg]
 Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH)]  #: [m]
 Radius = Annotated[float, Field(gt=0.0, le=MAX_RADIUS)]  #: [m]
 DragArea = Annotated[float, Field(ge=0.0, le=MAX_RADIUS**2)]  #: C_D S [m^2]
+#: a displaced volume [m^3], up to a sphere of MAX_RADIUS
+VolumeOrZero = Annotated[float, Field(ge=0.0, le=4.2 * MAX_RADIUS**3)]
 Altitude = Annotated[float, Field(ge=-MAX_ALTITUDE, le=MAX_ALTITUDE)]  #: [m]
 Duration = Annotated[float, Field(gt=0.0, le=MAX_TIME)]  #: [s]
 Time = Annotated[float, Field(ge=0.0, le=MAX_TIME)]  #: [s] from the start

@@ -99,3 +99,8 @@ class Wind(_Strict):
     turbulence: Turbulence | None = None
     #: a measured series to replay (CSV or NetCDF, docs/wind.md), linear in time
     series: str | None = None
+    #: the force of the wind's acceleration, rho (V + V_a) DU/Dt, on every body with a
+    #: volume (balloon, parachute, a point mass given a volume), and the velocity jump a
+    #: rectangular gust edge gives them (docs/model.md, "Fluid acceleration"); false:
+    #: drag alone, as before (the wind's time rows then linear, not C1, in time)
+    fluid_acceleration: bool = True

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from flighttrain.model import layout as lay
 from flighttrain.model.build import Model
 from flighttrain.model.control_setup import control_array
+from flighttrain.model.forces import gust_jump
 from flighttrain.model.initial import initial_state
 from flighttrain.model.lookup import table_range
 from flighttrain.sim import events as ev
@@ -261,6 +262,7 @@ class _Integration:
         self.clock = DiscreteController.of(model, self.tabs.ctl_f)
         self.stops = _stops(model, self.clock)
         self.running = True
+        self.edges_done: set[float] = set()  #: gust edges whose velocity jump is applied
         self.interrupted = [False]  #: set by Ctrl-C (SIGINT) while integrating
         self.solver = Solver(
             system(model.layout.size, self.bands), self.tol, self.run.counters,
@@ -331,6 +333,22 @@ class _Integration:
             self.run.message = f"ground contact at t = {self.t:.6g} s"
             self.running = False
 
+    def gust_edge(self, t_stop: float) -> None:
+        """At a rectangular gust edge, the jump of the velocities of the bodies with a
+        volume (model.forces.gust_jump), once, logged."""
+        if self.t in self.edges_done:
+            return
+        tabs = self.tabs
+        core = self.model.core(tabs.link_f, tabs.ctl_f, (self.t, t_stop), tabs.bal_f, tabs.node_f)
+        dv = gust_jump(self.t, self.y, core)
+        if dv > 0.0:
+            self.edges_done.add(self.t)
+            self.log(
+                "gust_edge",
+                f"rectangular gust edge: bodies with a volume take up the flow's impulse "
+                f"(velocity jump up to {dv:.3g} m/s)",
+            )
+
     def stop_if_interrupted(self) -> bool:
         """A Ctrl-C that arrived between two segments (outside any solver step, where no
         root can see it) ends the run here."""
@@ -350,6 +368,7 @@ class _Integration:
         t_stop = _next_stop(self.stops, t)
         _renormalise(model, y)
         _anchor_velocities(model, t, y)
+        self.gust_edge(t_stop)
         tabs.link_f, unloaded = rse.restart(model, tabs.link_f, y)
         for e in unloaded:
             self.log(e.name, _reason(model, e))
