@@ -82,6 +82,14 @@ class Model:
         return self.par_f.shape[0] > 0
 
     @property
+    def sphere(self) -> int:
+        """Node index of the finite (rigid) balloon (its block: model.layout BS_*), or -1."""
+        for b in range(len(self.bal_i)):
+            if self.bal_f[b, lay.B_SPHERE] != 0.0:
+                return int(self.bal_i[b, lay.BI_NODE])
+        return -1
+
+    @property
     def n_nodes(self) -> int:
         """Number of nodes (bodies and interior tether nodes)."""
         return int(self.node_f.shape[0])
@@ -122,6 +130,7 @@ class Model:
             ev_v=np.ascontiguousarray(ev_v, dtype=float),
             work=np.zeros((self.n_nodes + len(self.bal_i), lay.WK_COLS)),
             ya=np.zeros(self.layout.size),
+            yb=np.zeros(self.layout.size),
             gw=np.zeros((lay.GW_ROWS + lay.GW_EXTRA, lay.N_SPEEDS)),
         )
 
@@ -285,12 +294,13 @@ def build_model(scenario: Scenario) -> Model:
     rigid = isinstance(bottom, RigidGondola)
     top = len(node_rows) - 1
     rigid_top = isinstance(items[-1], RigidParachute)
-    layout = lay.StateLayout.for_chain(
-        len(node_rows),
-        balloon_nodes,
-        first_block=lay.RS_SIZE if rigid else 6,
-        last_block=lay.PS_SIZE if rigid_top else 6,
-    )
+    blocks = {0: lay.RS_SIZE} if rigid else {}
+    if rigid_top:
+        blocks[top] = lay.PS_SIZE
+    for node, (_, bal) in zip(balloon_nodes, balloons, strict=True):
+        if bal.body == "sphere":
+            blocks[node] = lay.BS_SIZE
+    layout = lay.StateLayout.for_chain(len(node_rows), balloon_nodes, blocks)
     node_f = np.array(node_rows, dtype=float).reshape(-1, lay.N_COLS)
     for node, m in end_mass.items():
         on_body = node_f[node, lay.N_FIXED] == 0.0 and node not in balloon_nodes
@@ -298,39 +308,9 @@ def build_model(scenario: Scenario) -> Model:
         if on_body and not (rigid and node == 0) and not (rigid_top and node == top):
             node_f[node, lay.N_MASS] += m
 
-    bal_i = np.zeros((len(balloons), lay.BI_COLS), dtype=np.int64)
-    bal_f = np.zeros((len(balloons), lay.B_COLS))
-    infl_rows: list[tuple[float, float]] = []
-    breakpoints: set[float] = set()
-    for b, (_, bal) in enumerate(balloons):
-        node = balloon_nodes[b]
-        bal_i[b, lay.BI_NODE] = node
-        bal_i[b, lay.BI_PHASE] = layout.phase_index[b]
-        bal_i[b, lay.BI_TAB0] = len(infl_rows)
-        bal_i[b, lay.BI_TABN] = len(bal.inflation.times)
-        bal_i[b, lay.BI_KIND] = (
-            lay.INFLATION_RADIUS if bal.inflation.kind == "radius" else lay.INFLATION_GAS_MASS
-        )
-        infl_rows.extend(zip(bal.inflation.times, bal.inflation.values, strict=True))
-        if bal.name in started_later:  # its knots become breakpoints when it starts
-            bal_f[b, lay.B_T0] = lay.NOT_STARTED
-        else:
-            breakpoints.update(bal.inflation.times)
-        axis = np.asarray(bal.shedding_axis, dtype=float)
-        axis /= np.linalg.norm(axis)
-        bal_f[b, lay.B_ENV] = bal.envelope_mass + end_mass.get(node, 0.0)
-        bal_f[b, lay.B_FRAC] = bal.lift_gas_fraction
-        bal_f[b, lay.B_RLIFT] = specific_gas_constant(MOLAR_MASS[bal.lift_gas])
-        bal_f[b, lay.B_CD] = bal.drag_coefficient
-        bal_f[b, lay.B_CS] = bal.shedding_coefficient
-        bal_f[b, lay.B_SR] = bal.strouhal
-        bal_f[b, lay.B_CA] = bal.added_mass_coefficient
-        bal_f[b, lay.B_AX : lay.B_AZ + 1] = axis
-        bal_f[b, lay.B_SUPERHEAT] = bal.superheat
-        bal_f[b, lay.B_GAS_MASS] = bal.gas_mass or 0.0
-        if bal.max_radius is not None:
-            bal_f[b, lay.B_VMAX] = 4.0 / 3.0 * math.pi * bal.max_radius**3
-
+    bal_i, bal_f, infl, breakpoints = _balloon_tables(
+        balloons, balloon_nodes, layout, end_mass, started_later
+    )
     wind, edges = wind_table(scenario.wind, scenario.solver.t_end)
     if scenario.solver.restart_at_jumps:
         breakpoints.update(edges)
@@ -347,9 +327,6 @@ def build_model(scenario: Scenario) -> Model:
         par_f = chute.parachute_array(items[-1], end_mass.get(top, 0.0))
     env = get_environment(scenario.environment)
     table = AtmosphereTable.from_environment(env, env.h_min, env.h_max)
-    infl = np.array(infl_rows, dtype=float).reshape(-1, 2)
-    if len(infl) == 0:
-        infl = np.zeros((1, 2))
     return Model(
         scenario=scenario,
         layout=layout,
@@ -379,6 +356,56 @@ def _flags(scenario: Scenario) -> NDArray[np.float64]:
     flags = np.zeros(lay.FL_COLS)
     flags[lay.FL_FLUID_ACCELERATION] = 1.0 if scenario.wind.fluid_acceleration else 0.0
     return flags
+
+
+def _balloon_tables(
+    balloons: list[tuple[int, Balloon]],
+    nodes: list[int],
+    layout: lay.StateLayout,
+    end_mass: dict[int, float],
+    started_later: set[str],
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], set[float]]:
+    """(bal_i, bal_f, infl, the inflation knots that are breakpoints from the start)."""
+    bal_i = np.zeros((len(balloons), lay.BI_COLS), dtype=np.int64)
+    bal_f = np.zeros((len(balloons), lay.B_COLS))
+    infl_rows: list[tuple[float, float]] = []
+    breakpoints: set[float] = set()
+    for b, (_, bal) in enumerate(balloons):
+        node = nodes[b]
+        bal_i[b, lay.BI_NODE] = node
+        bal_i[b, lay.BI_PHASE] = layout.phase_index[b]
+        bal_i[b, lay.BI_TAB0] = len(infl_rows)
+        bal_i[b, lay.BI_TABN] = len(bal.inflation.times)
+        bal_i[b, lay.BI_KIND] = (
+            lay.INFLATION_RADIUS if bal.inflation.kind == "radius" else lay.INFLATION_GAS_MASS
+        )
+        infl_rows.extend(zip(bal.inflation.times, bal.inflation.values, strict=True))
+        if bal.name in started_later:  # its knots become breakpoints when it starts
+            bal_f[b, lay.B_T0] = lay.NOT_STARTED
+        else:
+            breakpoints.update(bal.inflation.times)
+        axis = np.asarray(bal.shedding_axis, dtype=float)
+        axis /= np.linalg.norm(axis)
+        bal_f[b, lay.B_ENV] = bal.envelope_mass + end_mass.get(node, 0.0)
+        bal_f[b, lay.B_FRAC] = bal.lift_gas_fraction
+        bal_f[b, lay.B_RLIFT] = specific_gas_constant(MOLAR_MASS[bal.lift_gas])
+        bal_f[b, lay.B_CD] = bal.drag_coefficient
+        bal_f[b, lay.B_CS] = bal.shedding_coefficient
+        bal_f[b, lay.B_SR] = bal.strouhal
+        bal_f[b, lay.B_CA] = bal.added_mass_coefficient
+        bal_f[b, lay.B_AX : lay.B_AZ + 1] = axis
+        bal_f[b, lay.B_SUPERHEAT] = bal.superheat
+        bal_f[b, lay.B_GAS_MASS] = bal.gas_mass or 0.0
+        if bal.max_radius is not None:
+            bal_f[b, lay.B_VMAX] = 4.0 / 3.0 * math.pi * bal.max_radius**3
+        bal_f[b, lay.B_SPHERE] = 1.0 if bal.body == "sphere" else 0.0
+        bal_f[b, lay.B_BELOW] = bal.attach_below
+        bal_f[b, lay.B_ABOVE] = bal.attach_above
+
+    infl = np.array(infl_rows, dtype=float).reshape(-1, 2)
+    if len(infl) == 0:
+        infl = np.zeros((1, 2))
+    return bal_i, bal_f, infl, breakpoints
 
 
 def _anchor_schedule(

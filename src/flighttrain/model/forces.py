@@ -14,6 +14,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from flighttrain.model.balloon_body import attachments as sphere_attachments
+from flighttrain.model.balloon_body import rates as sphere_rates
 from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.model.control import applied_torques, commanded_torques
 from flighttrain.model.gondola import attachment, camera_acceleration, solve_speeds, write_rates
@@ -23,6 +25,7 @@ from flighttrain.model.layout import (
     B_AZ,
     B_CD,
     B_CS,
+    B_SPHERE,
     B_SR,
     BI_NODE,
     BI_PHASE,
@@ -59,9 +62,11 @@ from flighttrain.model.layout import (
     N_SPEEDS,
     N_VOLUME,
     PS_SIZE,
+    WK_DOWN,
     WK_FLUID,
     WK_MASS,
     WK_PHASE_RATE,
+    WK_UP,
     Core,
 )
 from flighttrain.model.lookup import atmosphere
@@ -80,19 +85,28 @@ Vec3 = tuple[float, float, float]
 
 @jit
 def link_geometry(
-    y: NDArray[np.float64], node_off: NDArray[np.int64], lo: int, hi: int
+    ylo: NDArray[np.float64],
+    yhi: NDArray[np.float64],
+    node_off: NDArray[np.int64],
+    lo: int,
+    hi: int,
 ) -> tuple[float, float, float, float, float]:
-    """(e_x, e_y, e_z, length, length rate) of the segment from node lo up to node hi."""
+    """(e_x, e_y, e_z, length, length rate) of the segment from node lo up to node hi,
+    its lower end read from the view ylo, its upper end from yhi (`link_view`)."""
     a = node_off[lo]
     b = node_off[hi]
-    dx = y[b] - y[a]
-    dy = y[b + 1] - y[a + 1]
-    dz = y[b + 2] - y[a + 2]
+    dx = yhi[b] - ylo[a]
+    dy = yhi[b + 1] - ylo[a + 1]
+    dz = yhi[b + 2] - ylo[a + 2]
     length = math.sqrt(dx * dx + dy * dy + dz * dz)
     ex = dx / length
     ey = dy / length
     ez = dz / length
-    rate = ex * (y[b + 3] - y[a + 3]) + ey * (y[b + 4] - y[a + 4]) + ez * (y[b + 5] - y[a + 5])
+    rate = (
+        ex * (yhi[b + 3] - ylo[a + 3])
+        + ey * (yhi[b + 4] - ylo[a + 4])
+        + ez * (yhi[b + 5] - ylo[a + 5])
+    )
     return ex, ey, ez, length, rate
 
 
@@ -129,17 +143,20 @@ def link_force(
 
 @jit
 def link_tension(
-    y: NDArray[np.float64],
+    ylo: NDArray[np.float64],
+    yhi: NDArray[np.float64],
     node_off: NDArray[np.int64],
     link_i: NDArray[np.int64],
     link_f: NDArray[np.float64],
     j: int,
     applied: bool,
 ) -> float:
-    """Tension of link j [N]: as the model applies it (unilateral, 0 while slack) if
-    `applied`, else, for a tether, the signed K eps + C eps_dot (for events: negative =
-    would push; a ripstitch reports its applied force)."""
-    _, _, _, length, rate = link_geometry(y, node_off, link_i[j, LI_LOWER], link_i[j, LI_UPPER])
+    """Tension of link j [N] between the views ylo, yhi (`link_view`): as the model
+    applies it (unilateral, 0 while slack) if `applied`, else, for a tether, the signed
+    K eps + C eps_dot (for events: negative = would push; a ripstitch reports its applied
+    force)."""
+    lo, hi = link_i[j, LI_LOWER], link_i[j, LI_UPPER]
+    _, _, _, length, rate = link_geometry(ylo, yhi, node_off, lo, hi)
     if applied or link_f[j, L_KIND] != LINK_TETHER:
         return link_force(link_f, j, length, rate)[0]
     return tension_raw(length, rate, link_f[j, L_L0], link_f[j, L_EA], link_f[j, L_DAMP])
@@ -149,8 +166,10 @@ def link_tension(
 def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
     """Fill core.work with every node's force [N] (columns WK_FORCE..+2), inertial mass
     [kg] (WK_MASS) and the mass the flow's acceleration drives (WK_FLUID), and after the
-    nodes each balloon's shedding phase rate [rad/s] (WK_PHASE_RATE), at state y (as the
-    links see it: see `attachment_copy`).
+    nodes each balloon's shedding phase rate [rad/s] (WK_PHASE_RATE) and a finite
+    balloon's link forces at its attachment points (WK_DOWN, WK_UP), at state y: the
+    bodies' own forces at their own states, the links' between the points they are
+    attached to (`link_view`).
 
     The wind is read at t clamped to the segment window core.wwin = (t_start, the float
     just below t_stop), see `Model.core`: a segment that ends at a gust edge sees the
@@ -165,12 +184,28 @@ def assemble(t: float, y: NDArray[np.float64], core: Core) -> None:
         core.wind,
         core.work,
     )
+    ya = link_view(t, y, core)
+    sphere, srow = sphere_of(core)
     _point_forces(y, tw, node_f, node_off, atm, wind_tab, accelerating, work)
     _balloon_forces(
         t, y, tw, node_off, core.bal_i, core.bal_f, core.infl, atm, wind_tab, accelerating,
         work, node_f.shape[0],
     )  # fmt: skip
-    _link_forces(y, tw, node_off, core.link_i, core.link_f, atm, wind_tab, work)
+    ylo = ya
+    if sphere >= 0:
+        ylo = core.yb
+        for k in range(6):
+            work[srow, WK_DOWN + k] = 0.0
+    _link_forces(ylo, ya, tw, node_off, core.link_i, core.link_f, atm, wind_tab, work, sphere, srow)
+
+
+@jit
+def sphere_of(core: Core) -> tuple[int, int]:
+    """(node, work row) of the finite balloon, or (-1, -1) (model.balloon_body)."""
+    for b in range(core.bal_i.shape[0]):
+        if core.bal_f[b, B_SPHERE] != 0.0:
+            return core.bal_i[b, BI_NODE], core.node_f.shape[0] + b
+    return -1, -1
 
 
 @jit
@@ -279,7 +314,8 @@ def _balloon_forces(
 
 @jit
 def _link_forces(
-    y: NDArray[np.float64],
+    ylo: NDArray[np.float64],
+    yhi: NDArray[np.float64],
     tw: float,
     node_off: NDArray[np.int64],
     link_i: NDArray[np.int64],
@@ -287,42 +323,61 @@ def _link_forces(
     atm: NDArray[np.float64],
     wind_tab: NDArray[np.float64],
     work: NDArray[np.float64],
+    sphere: int,
+    srow: int,
 ) -> None:
     """Links: unilateral viscoelastic tension (paper after Eq. 3) and cross-flow drag
-    (into work)."""
+    (into work), between the views ylo (lower ends) and yhi (upper ends). On the finite
+    balloon `sphere` (a node, or -1) a link's force acts at its attachment point: it goes
+    to work row `srow`, WK_DOWN (the link below) or WK_UP (the link above)."""
     force = work[: node_off.shape[0], :3]
     for j in range(link_i.shape[0]):
         if link_f[j, L_ACTIVE] == 0.0:
             continue
         lo = link_i[j, LI_LOWER]
         hi = link_i[j, LI_UPPER]
-        ex, ey, ez, length, rate = link_geometry(y, node_off, lo, hi)
+        ex, ey, ez, length, rate = link_geometry(ylo, yhi, node_off, lo, hi)
         ten = link_force(link_f, j, length, rate)[0]
-        force[lo, 0] += ten * ex
-        force[lo, 1] += ten * ey
-        force[lo, 2] += ten * ez
-        force[hi, 0] -= ten * ex
-        force[hi, 1] -= ten * ey
-        force[hi, 2] -= ten * ez
+        fx, fy, fz = ten * ex, ten * ey, ten * ez
         if link_f[j, L_CDL] > 0.0:
             a = node_off[lo]
             c = node_off[hi]
-            _, _, rho, _, _, _, _ = atmosphere(atm, 0.5 * (y[a + 2] + y[c + 2]))
-            ux, uy, uz = wind(wind_tab, tw, 0.5 * (y[a + 2] + y[c + 2]))
+            _, _, rho, _, _, _, _ = atmosphere(atm, 0.5 * (ylo[a + 2] + yhi[c + 2]))
+            ux, uy, uz = wind(wind_tab, tw, 0.5 * (ylo[a + 2] + yhi[c + 2]))
             dx, dy, dz = cylinder_normal_drag(
                 rho,
-                0.5 * (y[a + 3] + y[c + 3]) - ux,
-                0.5 * (y[a + 4] + y[c + 4]) - uy,
-                0.5 * (y[a + 5] + y[c + 5]) - uz,
+                0.5 * (ylo[a + 3] + yhi[c + 3]) - ux,
+                0.5 * (ylo[a + 4] + yhi[c + 4]) - uy,
+                0.5 * (ylo[a + 5] + yhi[c + 5]) - uz,
                 ex,
                 ey,
                 ez,
                 link_f[j, L_CDL],
             )
+        else:
+            dx = dy = dz = 0.0
+        if lo == sphere:
+            work[srow, WK_UP] += fx + 0.5 * dx
+            work[srow, WK_UP + 1] += fy + 0.5 * dy
+            work[srow, WK_UP + 2] += fz + 0.5 * dz
+        else:
+            force[lo, 0] += fx
+            force[lo, 1] += fy
+            force[lo, 2] += fz
+        if hi == sphere:
+            work[srow, WK_DOWN] += 0.5 * dx - fx
+            work[srow, WK_DOWN + 1] += 0.5 * dy - fy
+            work[srow, WK_DOWN + 2] += 0.5 * dz - fz
+        else:
+            force[hi, 0] -= fx
+            force[hi, 1] -= fy
+            force[hi, 2] -= fz
+        if link_f[j, L_CDL] > 0.0:
             for node in (lo, hi):
-                force[node, 0] += 0.5 * dx
-                force[node, 1] += 0.5 * dy
-                force[node, 2] += 0.5 * dz
+                if node != sphere:
+                    force[node, 0] += 0.5 * dx
+                    force[node, 1] += 0.5 * dy
+                    force[node, 2] += 0.5 * dz
 
 
 @jit
@@ -371,14 +426,26 @@ def attachment_copy(
 
 
 @jit_inline
-def link_view(y: NDArray[np.float64], core: Core) -> NDArray[np.float64]:
-    """y as the links see it (`attachment_copy` into core.ya), or y itself when the
-    train has no rigid end body."""
-    if core.gon_f.shape[0] == 0 and core.par_f.shape[0] == 0:
+def link_view(t: float, y: NDArray[np.float64], core: Core) -> NDArray[np.float64]:
+    """y as the links see it: the states of the points the links are attached to, in
+    their nodes' places (`attachment_copy` into core.ya), or y itself when every node is
+    a point. A finite balloon has two such points: its bottom (the link below) is in
+    core.ya, its top (the link above) in core.yb (core.ya elsewhere); a link reads its
+    lower end from core.yb and its upper end from core.ya (`assemble`)."""
+    sphere, srow = sphere_of(core)
+    if core.gon_f.shape[0] == 0 and core.par_f.shape[0] == 0 and sphere < 0:
         return y
     attachment_copy(
         y, core.ya, core.node_off, core.gon_f, core.par_f, core.gw[GW_ROT : GW_ROT + 3, :3]
     )
+    if sphere >= 0:
+        o = core.node_off[sphere]
+        b = srow - core.node_f.shape[0]
+        down, up = sphere_attachments(t, y, o, core.bal_i[b], core.bal_f[b], core.infl, core.atm)
+        core.yb[:] = core.ya
+        for k in range(6):
+            core.ya[o + k] = down[k]
+            core.yb[o + k] = up[k]
     return core.ya
 
 
@@ -439,7 +506,8 @@ def rhs(t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], core: Core)
     With a rigid gondola (gon_f non-empty; it is node 0) the tether sees its attachment
     point H1 (`link_view`) and its 23 rates come from `rigid_gondola_rates`; with a rigid
     parachute (par_f non-empty; the top node) the riser sees its confluence point and its
-    13 rates come from model.parachute.rates. Only the record's scratch is written.
+    13 rates come from model.parachute.rates; a finite balloon's 13 from
+    model.balloon_body.rates. Only the record's scratch is written.
     """
     node_f, node_off = core.node_f, core.node_off
     n_nodes = node_f.shape[0]
@@ -448,7 +516,16 @@ def rhs(t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], core: Core)
     phase_rate = core.work[n_nodes:, 0]
     rigid = core.gon_f.shape[0] > 0
     rigid_top = core.par_f.shape[0] > 0
-    assemble(t, link_view(y, core), core)
+    assemble(t, y, core)
+    sphere, srow = sphere_of(core)
+    if sphere >= 0:
+        w = core.work[srow]
+        b = srow - n_nodes
+        sphere_rates(
+            t, y, ydot, node_off[sphere], core.bal_i[b], core.bal_f[b], core.infl, core.atm,
+            (force[sphere, 0], force[sphere, 1], force[sphere, 2]), mass[sphere],
+            (w[WK_DOWN], w[WK_DOWN + 1], w[WK_DOWN + 2]), (w[WK_UP], w[WK_UP + 1], w[WK_UP + 2]),
+        )  # fmt: skip
     first = 0
     if rigid:
         f_att = (force[0, 0], force[0, 1], force[0, 2])
@@ -472,6 +549,8 @@ def rhs(t: float, y: NDArray[np.float64], ydot: NDArray[np.float64], core: Core)
                 core.flags[FL_FLUID_ACCELERATION] != 0.0, ydot,
             )  # fmt: skip
     for i in range(first, last):
+        if i == sphere:
+            continue
         o = node_off[i]
         for k in range(3):
             ydot[o + k] = y[o + 3 + k]
@@ -490,7 +569,7 @@ def commanded(t: float, y: NDArray[np.float64], core: Core, cmd: NDArray[np.floa
     tau_theta, tau_phi, before the actuator limits; what `rhs` applies (results read
     them here). Needs a rigid gondola."""
     force = core.work[:, :3]
-    assemble(t, link_view(y, core), core)
+    assemble(t, y, core)
     f_att = (force[0, 0], force[0, 1], force[0, 2])
     tc = wind_time(t, core.wwin)
     o = core.node_off[0]
@@ -528,7 +607,7 @@ def gust_jump(t: float, y: NDArray[np.float64], core: Core) -> float:
     node_f, node_off = core.node_f, core.node_off
     n = node_f.shape[0]
     rigid, rigid_top = core.gon_f.shape[0] > 0, core.par_f.shape[0] > 0
-    assemble(t, link_view(y, core), core)
+    assemble(t, y, core)
     mass, fluid = core.work[:n, WK_MASS], core.work[:n, WK_FLUID]
     biggest = 0.0
     for i in range(n):

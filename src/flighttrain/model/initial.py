@@ -13,6 +13,7 @@ from scipy.optimize import brentq
 from flighttrain.model import gondola as gd
 from flighttrain.model import layout as lay
 from flighttrain.model import parachute as chute
+from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.model.build import Model
 from flighttrain.model.forces import assemble
 from flighttrain.model.layout import (
@@ -63,8 +64,11 @@ def _straight(
     # links are stored bottom to top, each from node k to node k + 1 of the chain
     for j in range(len(model.link_i)):
         pos = pos + (model.link_f[j, L_L0] + _static_stretch(model, j, tension)) * up
-        o = offsets[model.link_i[j, LI_UPPER]]
+        hi = model.link_i[j, LI_UPPER]
+        o = offsets[hi]
         y[o : o + 3] = pos
+        if hi == model.sphere:  # the link ends at its bottom; the next leaves its top
+            pos = _sphere_block(model, y, up, tilt, pos)
     for o in offsets:
         y[o + 3 : o + 6] = velocity
     if model.rigid_top:
@@ -74,6 +78,29 @@ def _straight(
             o = offsets[model.node_index(item.name)]
             y[o + 3 : o + 6] = item.velocity
     return y
+
+
+def _sphere_block(
+    model: Model,
+    y: NDArray[np.float64],
+    up: NDArray[np.float64],
+    tilt: float,
+    bottom: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """The finite balloon with its axis b3 along the train's line `up`, its bottom
+    attachment point at `bottom`, not rotating; returns its top attachment point."""
+    o = int(model.layout.node_offset[model.sphere])
+    b = int(np.flatnonzero(model.bal_i[:, lay.BI_NODE] == model.sphere)[0])
+    bi, bf = model.bal_i[b], model.bal_f[b]
+    radius = 0.0
+    for _ in range(2):  # the radius at the centre's altitude (gas tables vary with it)
+        z = bottom[2] + (radius + bf[lay.B_BELOW]) * up[2]
+        radius = balloon_properties(0.0, z, 0.0, bi, bf, model.infl, model.atm)[0]
+    centre = bottom + (radius + bf[lay.B_BELOW]) * up
+    y[o : o + 3] = centre
+    y[o + lay.BS_QUAT : o + lay.BS_QUAT + 4] = quat.from_axis_angle(np.array([0.0, 1.0, 0.0]), tilt)
+    y[o + lay.BS_OMEGA : o + lay.BS_OMEGA + 3] = 0.0
+    return centre + (radius + bf[lay.B_ABOVE]) * up
 
 
 def _parachute_block(
@@ -292,11 +319,11 @@ def taut_tensions(model: Model, velocity: NDArray[np.float64]) -> NDArray[np.flo
     made slack (zero) and the parts on either side move on their own, each as one body
     (or held, if it holds the anchor)."""
     init = model.scenario.initial
-    if model.rigid or model.rigid_top:
+    if model.rigid or model.rigid_top or model.sphere >= 0:
         raise ScenarioError(
             'initial.stretch = "taut" is for trains of point bodies (a rigid gondola '
             'train starts stretched with initial.altitude = "float"; a rigid parachute '
-            'train starts with stretch = "none")'
+            'or finite-balloon train starts with stretch = "none")'
         )
     fixed = [i for i in range(model.n_nodes) if model.node_f[i, N_FIXED] != 0.0]
     if fixed not in ([], [0], [model.n_nodes - 1]):

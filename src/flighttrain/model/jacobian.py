@@ -17,7 +17,14 @@ from numpy.typing import NDArray
 from flighttrain.model import band as bd
 from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.model.band import Band
-from flighttrain.model.forces import link_force, link_geometry, link_view, rhs, wind_time
+from flighttrain.model.forces import (
+    link_force,
+    link_geometry,
+    link_view,
+    rhs,
+    sphere_of,
+    wind_time,
+)
 from flighttrain.model.layout import (
     B_CD,
     BI_NODE,
@@ -69,8 +76,9 @@ def jacobian_add(t: float, y: NDArray[np.float64], jac: Band, core: Core) -> Non
     With a rigid gondola (node 0) the columns of its 23 states and of node 1's block are
     forward differences of `rhs` (the rigid block is small and dense; its exact Jacobian
     would repeat the Kane assembly differentiated); so are, with a rigid parachute (the
-    top node), the columns of its 13 states and of the node below; every other column is
-    analytic. Only the band of a difference column is stored: the entries outside it are
+    top node), the columns of its 13 states and of the node below, and with a finite
+    balloon those of its block and of the nodes either side of it; every other column
+    is analytic. Only the band of a difference column is stored: the entries outside it are
     exact zeros (tests/sim/test_callbacks.py).
     """
     node_f, node_off, bal_i = core.node_f, core.node_off, core.bal_i
@@ -78,9 +86,12 @@ def jacobian_add(t: float, y: NDArray[np.float64], jac: Band, core: Core) -> Non
     inv_mass = core.work[:n_nodes, WK_MASS]
     rigid = core.gon_f.shape[0] > 0
     rigid_top = core.par_f.shape[0] > 0
+    sphere, _ = sphere_of(core)
     y_in = y
-    if rigid or rigid_top:
-        y = link_view(y_in, core).copy()
+    ylo = y
+    if rigid or rigid_top or sphere >= 0:
+        y = link_view(t, y_in, core).copy()
+        ylo = core.yb.copy() if sphere >= 0 else y
     tw = wind_time(t, core.wwin)
     for i in range(n_nodes):
         o = node_off[i]
@@ -98,7 +109,7 @@ def jacobian_add(t: float, y: NDArray[np.float64], jac: Band, core: Core) -> Non
         _drag_block(jac, o, k, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz)
     for i in range(n_nodes):
         o = node_off[i]
-        fixed = node_f[i, N_FIXED] != 0.0 or (rigid and i == 0)
+        fixed = node_f[i, N_FIXED] != 0.0 or (rigid and i == 0) or i == sphere
         fixed = fixed or (rigid_top and i == n_nodes - 1)
         inv_mass[i] = 0.0 if fixed else 1.0 / inv_mass[i]
         for k in range(3):
@@ -108,7 +119,10 @@ def jacobian_add(t: float, y: NDArray[np.float64], jac: Band, core: Core) -> Non
             ux, uy, uz = wind(core.wind, tw, y[o + 2])
             kd = 0.5 * rho * node_f[i, N_CDS] * inv_mass[i]
             _drag_block(jac, o, kd, y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz)
-    _tether_blocks(y, jac, core, inv_mass)
+    _tether_blocks(ylo, y, jac, core, inv_mass)
+    if sphere >= 0:  # the finite balloon and the nodes either side of it
+        c1 = node_off[sphere + 2] if sphere + 2 < n_nodes else y_in.shape[0]
+        _rigid_columns(t, y_in, jac, node_off[sphere - 1], c1, core)
     if rigid:
         ncol = node_off[2] if n_nodes > 2 else y_in.shape[0]
         _rigid_columns(t, y_in, jac, 0, ncol, core)
@@ -138,23 +152,28 @@ def _rigid_columns(
 
 @jit
 def _tether_blocks(
-    y: NDArray[np.float64], jac: Band, core: Core, inv_mass: NDArray[np.float64]
+    ylo: NDArray[np.float64],
+    y: NDArray[np.float64],
+    jac: Band,
+    core: Core,
+    inv_mass: NDArray[np.float64],
 ) -> None:
-    """Add the exact derivatives of the unilateral tether tensions."""
+    """Add the exact derivatives of the unilateral tether tensions, each link between its
+    points (`forces.link_view`: lower ends from ylo, upper ends from y)."""
     node_off, link_i, link_f = core.node_off, core.link_i, core.link_f
     for j in range(link_i.shape[0]):
         if link_f[j, L_ACTIVE] == 0.0:
             continue
         lo = link_i[j, LI_LOWER]
         hi = link_i[j, LI_UPPER]
-        ex, ey, ez, length, rate = link_geometry(y, node_off, lo, hi)
+        ex, ey, ez, length, rate = link_geometry(ylo, y, node_off, lo, hi)
         ten, k_len, k_rate = link_force(link_f, j, length, rate)
         if ten <= 0.0:
             continue
         a = node_off[lo]
         c = node_off[hi]
         e = (ex, ey, ez)
-        dv = (y[c + 3] - y[a + 3], y[c + 4] - y[a + 4], y[c + 5] - y[a + 5])
+        dv = (y[c + 3] - ylo[a + 3], y[c + 4] - ylo[a + 4], y[c + 5] - ylo[a + 5])
         # force on the lower node F = T e with d = x_hi - x_lo, T(l, ldot):
         # dF/dd = e (T_l e + T_ldot (dv - (e.dv) e)/l)^T + T (I - e e^T)/l ;
         # dF/d(dv) = T_ldot e e^T (a tether: T_l = EA/l0, T_ldot = C/l0)

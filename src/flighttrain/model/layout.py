@@ -44,7 +44,7 @@ class Core(NamedTuple):
     Built once per run: node_off, link_i, bal_i, infl, atm, wind, gon_f, par_f, flags.
     Changed by the driver between segments (events, the timeline, the controller):
     node_f, link_f, bal_f, ctl_f, wwin, ev_i, ev_v. Scratch (any content on entry,
-    never read back by a caller): work, ya, gw.
+    never read back by a caller): work, ya, yb, gw.
     """
 
     node_f: F2  #: (n_nodes, N_COLS) point-mass parameters, columns N_*
@@ -64,7 +64,8 @@ class Core(NamedTuple):
     ev_i: I2  #: (n_events, EV_COLS) the segment's watched events, columns EV_*
     ev_v: F1  #: (n_events,) each event's threshold [units of its kind]
     work: F2  #: (n_nodes + n_balloons, WK_COLS) scratch: forces, masses, phase rates
-    ya: F1  #: (n_states,) scratch: y as the links see it (attachment points)
+    ya: F1  #: (n_states,) scratch: y as the links below each node see it (model.forces)
+    yb: F1  #: (n_states,) scratch: y as the links above each node see it (a finite balloon's)
     gw: F2  #: (GW_ROWS + GW_EXTRA, N_SPEEDS) scratch of the rigid gondola's Kane system
 
 
@@ -129,7 +130,10 @@ B_SUPERHEAT = 10  #: [K]
 B_GAS_MASS = 11  #: fixed lift-gas mass of a superpressure balloon [kg]; 0: fills V at p
 B_T0 = 12  #: time the inflation table's clock starts [s] (a timeline event may set it)
 B_VMAX = 13  #: gas-mass inflation: envelope volume when full [m^3]; 0: no limit
-B_COLS = 14
+B_SPHERE = 14  #: 1.0: a finite rigid sphere with attitude (block BS_*), 0.0: a point mass
+B_BELOW = 15  #: sphere: the tether below attaches this far below the envelope's bottom [m]
+B_ABOVE = 16  #: sphere: the riser above attaches this far above the envelope's top [m]
+B_COLS = 17
 
 #: B_T0 of a balloon whose inflation has not been started yet (its first value holds)
 NOT_STARTED = 1e300
@@ -240,7 +244,9 @@ WK_FORCE = 0  #: rows 0..n_nodes-1, columns 0-2: the node's force [N]
 WK_MASS = 3  #: rows 0..n_nodes-1: its inertial mass [kg]
 WK_FLUID = 4  #: rows 0..n_nodes-1: the mass the flow's acceleration drives, rho (V + V_a) [kg]
 WK_PHASE_RATE = 0  #: rows n_nodes + b: balloon b's shedding phase rate [rad/s]
-WK_COLS = 5
+WK_DOWN = 1  #: rows n_nodes + b, 3 columns: a finite balloon's tether force at its bottom [N]
+WK_UP = 4  #: rows n_nodes + b, 3 columns: its riser force at its top [N]
+WK_COLS = 7
 
 # --- gw (scratch of the rigid gondola, model.gondola and model.forces) -----------------
 GW_M = 0  #: rows 0-10: mass matrix
@@ -282,6 +288,13 @@ PS_QUAT = 6  #: attitude quaternion, scalar first, P -> N
 PS_OMEGA = 10  #: angular velocity, P axes [rad/s]
 PS_SIZE = 13
 
+# --- a finite (rigid) balloon's block (from its node offset; model.balloon_body) -------
+BS_POS = 0  #: centre position, N [m]
+BS_VEL = 3  #: centre velocity, N [m/s]
+BS_QUAT = 6  #: attitude quaternion, scalar first, balloon axes B -> N (b3 up at rest)
+BS_OMEGA = 10  #: angular velocity, B axes [rad/s]
+BS_SIZE = 13
+
 
 @dataclass(frozen=True)
 class StateLayout:
@@ -290,35 +303,28 @@ class StateLayout:
     node_offset: NDArray[np.int64]  #: index of x of node i
     phase_index: NDArray[np.int64]  #: index of the shedding phase of balloon b
     size: int
-
-    #: size of node 0's block (6, or RS_SIZE for a rigid gondola)
-    first_block: int = 6
-    #: size of the top node's block (6, or PS_SIZE for a rigid parachute)
-    last_block: int = 6
+    #: states of each node's block: 6, RS_SIZE (rigid gondola), PS_SIZE (rigid
+    #: parachute) or BS_SIZE (finite balloon); position and velocity first
+    block: NDArray[np.int64]
 
     @classmethod
     def for_chain(
-        cls, n_nodes: int, balloon_nodes: list[int], first_block: int = 6, last_block: int = 6
+        cls, n_nodes: int, balloon_nodes: list[int], blocks: dict[int, int] | None = None
     ) -> "StateLayout":
-        """Lay out `n_nodes` nodes in order; each balloon node carries one extra state;
-        node 0's block has `first_block` states and the top node's `last_block` (their
-        position and velocity first)."""
+        """Lay out `n_nodes` nodes in order; node i has blocks.get(i, 6) states (its
+        position and velocity first); each balloon node is followed by one more state."""
+        blocks = blocks or {}
         offsets = np.zeros(n_nodes, dtype=np.int64)
+        sizes = np.array([blocks.get(i, 6) for i in range(n_nodes)], dtype=np.int64)
         phase = np.zeros(len(balloon_nodes), dtype=np.int64)
         k = 0
         for i in range(n_nodes):
             offsets[i] = k
-            k += first_block if i == 0 else last_block if i == n_nodes - 1 else 6
+            k += int(sizes[i])
             if i in balloon_nodes:
                 phase[balloon_nodes.index(i)] = k
                 k += 1
-        return cls(
-            node_offset=offsets,
-            phase_index=phase,
-            size=k,
-            first_block=first_block,
-            last_block=last_block,
-        )
+        return cls(node_offset=offsets, phase_index=phase, size=k, block=sizes)
 
     def positions(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """Node positions from states: y of shape (..., size) -> (..., n_nodes, 3)."""

@@ -103,19 +103,6 @@ def parachute_array(model: RigidParachute, extra_mass: float = 0.0) -> NDArray[n
 
 
 @jit
-def _to_n(q: quat.Quat, v: tuple[float, float, float]) -> tuple[float, float, float]:
-    """R(q) v: P components to N, v_N = q (x) (0, v) (x) q* (unit q)."""
-    r = quat.multiply(quat.multiply(q, (0.0, v[0], v[1], v[2])), quat.conjugate(q))
-    return r[1], r[2], r[3]
-
-
-@jit
-def _to_p(q: quat.Quat, v: tuple[float, float, float]) -> tuple[float, float, float]:
-    """R(q)^T v: N components to P."""
-    return _to_n(quat.conjugate(q), v)
-
-
-@jit
 def _attitude(y: NDArray[np.float64], o: int) -> quat.Quat:
     return quat.normalized((y[o + 6], y[o + 7], y[o + 8], y[o + 9]))
 
@@ -131,7 +118,7 @@ def _relative_velocity(
 ) -> tuple[float, float, float]:
     """v_r: the mass centre's velocity relative to the wind at its altitude, P axes."""
     ux, uy, uz = wind(wind_tab, tw, y[o + 2])
-    return _to_p(q, (y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz))
+    return quat.rotate_back(q, (y[o + 3] - ux, y[o + 4] - uy, y[o + 5] - uz))
 
 
 @jit
@@ -150,7 +137,7 @@ def attachment(
     """Position [m] and velocity [m/s] (N) of the confluence point, where the riser hangs."""
     q = _attitude(y, o)
     h = vec(pf, PF_CONF)
-    return body_point(y, o, _to_n(q, h), _to_n(q, cross(_omega(y, o), h)))
+    return body_point(y, o, quat.rotate(q, h), quat.rotate(q, cross(_omega(y, o), h)))
 
 
 @jit
@@ -216,8 +203,8 @@ def rates(
         PF_COLS,
         int(pf[PF_NTAB]),
     )
-    fa = _to_p(q, (f_attach_x, f_attach_y, f_attach_z))
-    grav = _to_p(q, (0.0, 0.0, -mass * g))
+    fa = quat.rotate_back(q, (f_attach_x, f_attach_y, f_attach_z))
+    grav = quat.rotate_back(q, (0.0, 0.0, -mass * g))
     m_aero = cross(c, (fx, fy, fz))
     m_attach = cross(vec(pf, PF_CONF), fa)
 
@@ -236,9 +223,11 @@ def rates(
         fz + fa[2] + grav[2] - dlnr_dt * p_f[2] + a_t * w_vr[2] - w_pf[2],
     )
     if fluid:
-        du = _to_p(q, wind_rate(wind_tab, tw, y[o + 2], y[o + 5]))
+        du = quat.rotate_back(q, wind_rate(wind_tab, tw, y[o + 2], y[o + 5]))
         force = (force[0] + a_n * du[0], force[1] + a_n * du[1], force[2] + a_t * du[2])
-    acc = _to_n(q, (force[0] / (mass + a_n), force[1] / (mass + a_n), force[2] / (mass + a_t)))
+    acc = quat.rotate(
+        q, (force[0] / (mass + a_n), force[1] / (mass + a_n), force[2] / (mass + a_t))
+    )
 
     inertia = (pf[PF_JT] + j_a, pf[PF_JT] + j_a, pf[PF_JAX])
     gyro = cross(w, (inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]))
@@ -278,8 +267,8 @@ def fluid_jump(
     radius = pf[PF_RADIUS]
     vol = 4.0 / 3.0 * math.pi * radius * radius * radius
     a_n, a_t, m = pf[PF_KN] * rho * vol, pf[PF_KA] * rho * vol, pf[PF_MASS]
-    dp = _to_p(q, du)
-    dv = _to_n(q, (a_n / (m + a_n) * dp[0], a_n / (m + a_n) * dp[1], a_t / (m + a_t) * dp[2]))
+    dp = quat.rotate_back(q, du)
+    dv = quat.rotate(q, (a_n / (m + a_n) * dp[0], a_n / (m + a_n) * dp[1], a_t / (m + a_t) * dp[2]))
     for k in range(3):
         y[o + PS_VEL + k] += dv[k]
     return math.sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2])

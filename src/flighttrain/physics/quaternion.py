@@ -44,6 +44,19 @@ def normalized(q: Quat) -> Quat:
 
 
 @jit
+def rotate(q: Quat, v: tuple[float, float, float]) -> tuple[float, float, float]:
+    """R(q) v: body components to N, v_N = q (x) (0, v) (x) q* (unit q)."""
+    r = multiply(multiply(q, (0.0, v[0], v[1], v[2])), conjugate(q))
+    return r[1], r[2], r[3]
+
+
+@jit
+def rotate_back(q: Quat, v: tuple[float, float, float]) -> tuple[float, float, float]:
+    """R(q)^T v: N components to body axes (unit q)."""
+    return rotate(conjugate(q), v)
+
+
+@jit
 def to_dcm(q: Quat, out: NDArray[np.float64]) -> None:
     """Fill out (3, 3) with R(q), G -> N components, for a unit q."""
     q0, q1, q2, q3 = q

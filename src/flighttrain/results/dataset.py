@@ -102,7 +102,7 @@ def integrator_settings(model: Model) -> str:
 def build_dataset(model: Model, run: Run) -> xr.Dataset:
     """Assemble the xarray Dataset of a run: states, tensions, angles, events, metadata."""
     t, y = run.t, run.y
-    tensions = diag.link_tensions(model, y, run.link_active, run.link_state)
+    tensions = diag.link_tensions(model, y, run.link_active, run.link_state, t=run.t)
     names = [e.name for e in run.events]
     time, time_index = _dimension("time", t, dict(_TIME_ATTRS))
     axis, axis_index = _dimension("axis", np.array(["x", "y", "z"]), {"long_name": "axis of N"})
@@ -199,6 +199,8 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
         _add_timeline(ds, model, run)
     if model.rigid_top:
         _add_parachute(ds, model, run)
+    if model.sphere >= 0:
+        _add_sphere(ds, model, run)
     if model.rigid:
         _add_gondola(ds, model, run)
     if ripstitch_links(model):
@@ -264,6 +266,26 @@ def _add_parachute(ds: xr.Dataset, model: Model, run: Run) -> None:
     )
 
 
+def _add_sphere(ds: xr.Dataset, model: Model, run: Run) -> None:
+    """A finite balloon's attitude and angular velocity (model/balloon_body.py)."""
+    o = int(model.layout.node_offset[model.sphere])
+    q = run.y[:, o + lay.BS_QUAT : o + lay.BS_QUAT + 4]
+    if "quaternion_component" not in ds.coords:
+        ds.coords.update(_labels("quaternion_component", ["q0", "q1", "q2", "q3"]))
+    ds["balloon_quaternion"] = _var(
+        ("time", "quaternion_component"),
+        q / np.linalg.norm(q, axis=1, keepdims=True),
+        "1",
+        "balloon attitude, scalar first, balloon axes to N",
+    )
+    ds["balloon_tilt_deg"] = _var(
+        ("time",),
+        np.degrees(2.0 * np.arctan2(np.hypot(q[:, 1], q[:, 2]), np.hypot(q[:, 0], q[:, 3]))),
+        "degree",
+        "angle of the balloon's axis b3 from the vertical",
+    )
+
+
 def _add_timeline(ds: xr.Dataset, model: Model, run: Run) -> None:
     """Flight phases and the deployment checks (results/deployment.py)."""
     names = [p for p, _ in run.phases]
@@ -285,7 +307,7 @@ def _add_timeline(ds: xr.Dataset, model: Model, run: Run) -> None:
 
 def _add_ripstitch(ds: xr.Dataset, model: Model, run: Run, tensions: NDArray[np.float64]) -> None:
     """Ripstitch variables (results/ripstitch.py), with units."""
-    r = ripstitch_series(model, run.y, tensions, run.link_state)
+    r = ripstitch_series(model, run.y, tensions, run.link_state, t=run.t)
     names = [model.link_names[j].split("[")[0] for j in r.links]
     ds.coords.update(_labels("ripstitch", names))
     dims = ("time", "ripstitch")

@@ -6,28 +6,47 @@ from numpy.typing import NDArray
 from flighttrain.model import layout as lay
 from flighttrain.model.balloon_state import balloon_properties
 from flighttrain.model.build import Model
-from flighttrain.model.forces import link_force, link_view
+from flighttrain.model.forces import link_force, link_view, sphere_of
 from flighttrain.model.layout import L_L0, L_TEARING, L_TORN, Core
 from flighttrain.model.wind_field import wind
 from flighttrain.physics.jit import jit
 
 
-def attachment_states(model: Model, y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """States (n_samples, n_states) as the links see them: with a rigid gondola, node 0's
-    position and velocity are those of its attachment point H1, with a rigid parachute the
-    top node's those of its confluence point (model.forces.link_view)."""
-    if not (model.rigid or model.rigid_top):
-        return y
-    out = np.empty_like(y)
-    _link_views(y, model.core(), out)
-    return out
+def attachment_states(
+    model: Model, y: NDArray[np.float64], t: NDArray[np.float64] | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(lower-end, upper-end) views of the states (n_samples, n_states) as the links see
+    them (model.forces.link_view): a link's lower end is read from the first, its upper
+    end from the second. With a rigid gondola node 0's position and velocity are those of
+    its attachment point H1, with a rigid parachute the top node's those of its
+    confluence point, with a finite balloon its bottom (upper ends) or top (lower ends)
+    point, which needs the sample times t [s] (its radius)."""
+    sphere = model.sphere >= 0
+    if not (model.rigid or model.rigid_top or sphere):
+        return y, y
+    if sphere and t is None:
+        raise ValueError("attachment_states: a finite balloon's points need the sample times")
+    times = np.zeros(len(y)) if t is None else np.asarray(t, dtype=float)
+    hi = np.empty_like(y)
+    lo = np.empty_like(y) if sphere else hi
+    _link_views(times, y, model.core(), hi, lo)
+    return lo, hi
 
 
 @jit
-def _link_views(y: NDArray[np.float64], core: Core, out: NDArray[np.float64]) -> None:
-    """out[k] = `link_view` of sample k, in one compiled loop."""
+def _link_views(
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    core: Core,
+    hi: NDArray[np.float64],
+    lo: NDArray[np.float64],
+) -> None:
+    """hi[k] (lo[k]) = `link_view` of sample k for upper (lower) link ends, in one
+    compiled loop."""
     for k in range(y.shape[0]):
-        out[k] = link_view(y[k], core)
+        hi[k] = link_view(t[k], y[k], core)
+        if sphere_of(core)[0] >= 0:
+            lo[k] = core.yb
 
 
 def link_tensions(
@@ -35,20 +54,21 @@ def link_tensions(
     y: NDArray[np.float64],
     active: NDArray[np.bool_],
     link_state: NDArray[np.float64] | None = None,
+    t: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
     """Tension of every link [N], shape (n_samples, n_links); zero where cut or slack.
 
     `link_state` (n_samples, n_links, 3) holds the ripstitch state columns (L_TORN,
     L_TEARING) and the unstretched length in force at each sample (`Run.link_state`);
-    default: the initial ones."""
-    y = attachment_states(model, y)
-    pos = model.layout.positions(y)
-    vel = model.layout.velocities(y)
+    default: the initial ones. `t`: the sample times [s] (needed with a finite balloon)."""
+    ylo, yhi = attachment_states(model, y, t)
     lo = model.link_i[:, lay.LI_LOWER]
     hi = model.link_i[:, lay.LI_UPPER]
-    d = pos[:, hi] - pos[:, lo]
+    pos_lo, pos_hi = model.layout.positions(ylo), model.layout.positions(yhi)
+    vel_lo, vel_hi = model.layout.velocities(ylo), model.layout.velocities(yhi)
+    d = pos_hi[:, hi] - pos_lo[:, lo]
     length = np.linalg.norm(d, axis=-1)
-    rate = np.einsum("tlk,tlk->tl", d / length[..., None], vel[:, hi] - vel[:, lo])
+    rate = np.einsum("tlk,tlk->tl", d / length[..., None], vel_hi[:, hi] - vel_lo[:, lo])
     out = np.zeros_like(length)
     state = link_state if link_state is not None and link_state.shape[1] else np.zeros((0, 0, 3))
     _tensions(model.core(link_f=model.link_f.copy()), state, length, rate, out)

@@ -45,19 +45,22 @@ def ripstitch_series(
     y: NDArray[np.float64],
     tension: NDArray[np.float64],
     link_state: NDArray[np.float64],
+    t: NDArray[np.float64] | None = None,
 ) -> RipstitchSeries:
-    """Elongation, torn length, work and absorbed energy of every ripstitch link."""
+    """Elongation, torn length, work and absorbed energy of every ripstitch link (`t`:
+    the sample times [s], needed with a finite balloon)."""
     links = ripstitch_links(model)
-    ya = attachment_states(model, y)
-    pos, vel = model.layout.positions(ya), model.layout.velocities(ya)
+    ylo, yhi = attachment_states(model, y, t)
+    pos_lo, vel_lo = model.layout.positions(ylo), model.layout.velocities(ylo)
+    pos, vel = model.layout.positions(yhi), model.layout.velocities(yhi)
     n = len(y)
     out = {k: np.zeros((n, len(links))) for k in ("dx", "rate", "torn", "work", "abs")}
     for c, j in enumerate(links):
         f = model.link_f[j]
         lo, hi = model.link_i[j]
-        d = pos[:, hi] - pos[:, lo]
+        d = pos[:, hi] - pos_lo[:, lo]
         length = np.linalg.norm(d, axis=-1)
-        rate = np.einsum("nk,nk->n", d / length[:, None], vel[:, hi] - vel[:, lo])
+        rate = np.einsum("nk,nk->n", d / length[:, None], vel[:, hi] - vel_lo[:, lo])
         dx = length - f[lay.L_L0]
         dx_e = tear_start(f[lay.L_FMAX], f[lay.L_KE])
         if f[lay.L_KIND] == lay.LINK_STATEFUL and link_state.shape[1]:

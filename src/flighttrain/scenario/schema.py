@@ -27,6 +27,7 @@ from flighttrain.scenario.control_schema import check_unit_quaternion
 from flighttrain.scenario.rigid_parachute import RigidParachute
 from flighttrain.scenario.types import (
     MAX_ACTUATOR,
+    MAX_LENGTH,
     MAX_MASS,
     STRICT,
     Actuator,
@@ -221,6 +222,15 @@ class Balloon(_Strict):
     #: at ambient pressure up to it, and from there on the balloon is a superpressure
     #: sphere of that radius holding the gas mass of the table; None: no limit
     max_radius: Radius | None = None
+    #: "point": a point mass with the tethers at its centre (paper Sec. II.A);
+    #: "sphere": a rigid sphere of the current radius with its own attitude, the tether
+    #: below attached at its bottom and the riser above at its top (docs/model.md)
+    body: Literal["point", "sphere"] = "point"
+    #: sphere: the tether's attachment this far below the envelope's bottom (a load
+    #: line or patch) [m]
+    attach_below: Annotated[float, Field(ge=0.0, le=MAX_LENGTH)] = 0.0
+    #: sphere: the riser's attachment this far above the envelope's top [m]
+    attach_above: Annotated[float, Field(ge=0.0, le=MAX_LENGTH)] = 0.0
 
     @field_validator("shedding_axis")
     @classmethod

@@ -94,6 +94,10 @@ def bandwidth(model: Model) -> tuple[int, int]:
         width = max(width, end - 1)
     if model.rigid_top:  # the parachute's 13 states with the node below it
         width = max(width, model.layout.size - 1 - int(off[model.n_nodes - 2]))
+    b = model.sphere
+    if b >= 0:  # a finite balloon's block with the nodes either side of it
+        end = int(off[b + 2]) if b + 2 < model.n_nodes else model.layout.size
+        width = max(width, end - 1 - int(off[b - 1]))
     return width, width
 
 
@@ -116,6 +120,10 @@ def tolerances(model: Model) -> Tolerances:
         o = int(model.layout.node_offset[-1])
         atol[o + lay.PS_QUAT : o + lay.PS_QUAT + 4] = s.atol_angle / 2.0
         atol[o + lay.PS_OMEGA : o + lay.PS_OMEGA + 3] = s.atol_angle
+    if model.sphere >= 0:
+        o = int(model.layout.node_offset[model.sphere])
+        atol[o + lay.BS_QUAT : o + lay.BS_QUAT + 4] = s.atol_angle / 2.0
+        atol[o + lay.BS_OMEGA : o + lay.BS_OMEGA + 3] = s.atol_angle
     return Tolerances(
         rtol=s.rtol, atol=atol, max_step=s.max_step, max_steps=s.max_steps, max_order=s.max_order
     )
@@ -137,16 +145,20 @@ class _SegmentTables:
 
 
 def _event_values(
-    model: Model, tables: _SegmentTables, y: NDArray[np.float64], watched: list[ev.Event]
+    model: Model,
+    tables: _SegmentTables,
+    t: float,
+    y: NDArray[np.float64],
+    watched: list[ev.Event],
 ) -> NDArray[np.float64]:
-    """The root functions of `watched` at y (as the integrator sees them)."""
+    """The root functions of `watched` at (t, y) (as the integrator sees them)."""
     out = np.zeros(len(watched))
     if watched:
         core = model.core(
             tables.link_f, tables.ctl_f, (0.0, 0.0), tables.bal_f, tables.node_f,
             events=ev.event_table(watched),
         )  # fmt: skip
-        ev.event_values(y, core, out)
+        ev.event_values(t, y, core, out)
     return out
 
 
@@ -195,13 +207,16 @@ def _anchor_velocities(model: Model, t: float, y: NDArray[np.float64]) -> None:
 
 
 def _renormalise(model: Model, y: NDArray[np.float64]) -> None:
-    """Project the gondola's and the parachute's quaternions back onto |q| = 1 at a
-    restart (docs/model.md)."""
+    """Project the gondola's, the parachute's and a finite balloon's quaternions back onto
+    |q| = 1 at a restart (docs/model.md)."""
     if model.rigid:
         o = int(model.layout.node_offset[0]) + lay.RS_QUAT
         y[o : o + 4] /= np.linalg.norm(y[o : o + 4])
     if model.rigid_top:
         o = int(model.layout.node_offset[-1]) + lay.PS_QUAT
+        y[o : o + 4] /= np.linalg.norm(y[o : o + 4])
+    if model.sphere >= 0:
+        o = int(model.layout.node_offset[model.sphere]) + lay.BS_QUAT
         y[o : o + 4] /= np.linalg.norm(y[o : o + 4])
 
 
@@ -308,7 +323,7 @@ class _Integration:
     def advance_timeline(self, hit: tuple[int, int] | None = None) -> None:
         """Fire what the timeline says is due at t; log it; new tables and stops."""
         tl = self.timeline.watched(self.t)
-        vals = _event_values(self.model, self.tabs, self.y, [e for e, _, _ in tl])
+        vals = _event_values(self.model, self.tabs, self.t, self.y, [e for e, _, _ in tl])
         values = {(i, k): float(v) for (_, i, k), v in zip(tl, vals, strict=True)}
         new, records = self.timeline.update(
             self.t, values, Tables(self.tabs.link_f, self.tabs.bal_f), hit
@@ -326,7 +341,7 @@ class _Integration:
         """A located root that is not the timeline's."""
         self.log(hit.name, _reason(self.model, hit))
         if hit.name in rse.REASONS:
-            self.tabs.link_f = rse.apply(hit, self.tabs.link_f, self.y, self.model)
+            self.tabs.link_f = rse.apply(hit, self.tabs.link_f, self.t, self.y, self.model)
         elif hit.name == "landed":
             tp.land(self.topo, hit, self.y, self.model)
         elif hit.name == "ground_contact":
@@ -369,7 +384,7 @@ class _Integration:
         _renormalise(model, y)
         _anchor_velocities(model, t, y)
         self.gust_edge(t_stop)
-        tabs.link_f, unloaded = rse.restart(model, tabs.link_f, y)
+        tabs.link_f, unloaded = rse.restart(model, tabs.link_f, t, y)
         for e in unloaded:
             self.log(e.name, _reason(model, e))
         if self.clock is not None:

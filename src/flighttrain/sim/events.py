@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model.forces import link_geometry, link_tension, link_view
+from flighttrain.model.forces import link_geometry, link_tension, link_view, sphere_of
 from flighttrain.model.layout import EV_A, EV_B, EV_COLS, EV_KIND, L_L0, LI_LOWER, LI_UPPER, Core
 from flighttrain.physics.jit import jit
 
@@ -55,8 +55,8 @@ def event_table(events: list[Event]) -> tuple[NDArray[np.int64], NDArray[np.floa
 
 
 @jit
-def event_values(y: NDArray[np.float64], core: Core, out: NDArray[np.float64]) -> None:
-    """Fill out[k] = g_k for every event row of core (ev_i, ev_v): the body kinds
+def event_values(t: float, y: NDArray[np.float64], core: Core, out: NDArray[np.float64]) -> None:
+    """Fill out[k] = g_k at time t [s] for every event row of core (ev_i, ev_v): the body kinds
     (altitudes, distance, speed) from the states y, at the bodies' mass centres; the link
     kinds (tension, elongation, rate) from y as the links see it (a rigid body's
     attachment point in its node's place, model.forces.link_view)."""
@@ -67,7 +67,8 @@ def event_values(y: NDArray[np.float64], core: Core, out: NDArray[np.float64]) -
         core.link_i,
         core.link_f,
     )
-    ya = link_view(y, core)
+    ya = link_view(t, y, core)
+    ylo = core.yb if sphere_of(core)[0] >= 0 else ya
     for k in range(ints.shape[0]):
         kind = ints[k, EV_KIND]
         a = ints[k, EV_A]
@@ -75,10 +76,10 @@ def event_values(y: NDArray[np.float64], core: Core, out: NDArray[np.float64]) -
             out[k] = y[node_off[a] + 2] - y[node_off[ints[k, EV_B]] + 2]
         elif kind == LINK_TENSION or kind == LINK_TENSION_APPLIED:
             applied = kind == LINK_TENSION_APPLIED
-            out[k] = link_tension(ya, node_off, link_i, link_f, a, applied) - vals[k]
+            out[k] = link_tension(ylo, ya, node_off, link_i, link_f, a, applied) - vals[k]
         elif kind == LINK_ELONGATION or kind == LINK_RATE:
             lo, hi = link_i[a, LI_LOWER], link_i[a, LI_UPPER]
-            _, _, _, length, rate = link_geometry(ya, node_off, lo, hi)
+            _, _, _, length, rate = link_geometry(ylo, ya, node_off, lo, hi)
             g = length - link_f[a, L_L0] if kind == LINK_ELONGATION else rate
             out[k] = g - vals[k]
         elif kind == DISTANCE or kind == SPEED:

@@ -10,7 +10,6 @@ from flighttrain.model import layout as lay
 from flighttrain.model.build import Model
 from flighttrain.physics import ripstitch as rip
 from flighttrain.sim import events as ev
-from flighttrain.sim.topology import link_view
 
 REASONS = {
     "ripstitch_tear": "elongation reached the torn length: tearing resumes",
@@ -46,7 +45,7 @@ def watched(link_f: NDArray[np.float64]) -> list[ev.Event]:
 
 
 def restart(
-    model: Model, link_f: NDArray[np.float64], y: NDArray[np.float64]
+    model: Model, link_f: NDArray[np.float64], t: float, y: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], list[ev.Event]]:
     """At a restart where a prescribed velocity jumped (a test machine reversing), a
     tearing ripstitch whose elongation rate is now negative unloads at once: no root
@@ -55,15 +54,15 @@ def restart(
     for j in np.flatnonzero(link_f[:, lay.L_TEARING] != 0.0):
         event = ev.Event("ripstitch_unload", ev.LINK_RATE, a=int(j))
         rate = np.zeros(1)
-        ev.event_values(y, model.core(link_f, events=ev.event_table([event])), rate)
+        ev.event_values(t, y, model.core(link_f, events=ev.event_table([event])), rate)
         if rate[0] < 0.0:
             fired.append(event)
-            link_f = apply(event, link_f, y, model)
+            link_f = apply(event, link_f, t, y, model)
     return link_f, fired
 
 
 def apply(
-    event: ev.Event, link_f: NDArray[np.float64], y: NDArray[np.float64], model: Model
+    event: ev.Event, link_f: NDArray[np.float64], t: float, y: NDArray[np.float64], model: Model
 ) -> NDArray[np.float64]:
     """A ripstitch event: a new torn state or mode, or the cut (a new link table)."""
     link_f = link_f.copy()
@@ -71,11 +70,11 @@ def apply(
     if event.name == "ripstitch_tear":
         link_f[j, lay.L_TEARING] = 1.0
     elif event.name == "ripstitch_unload":
-        lo, hi = model.link_i[j]
-        off = model.layout.node_offset
-        ya = link_view(model, y)
-        length = float(np.linalg.norm(ya[off[hi] : off[hi] + 3] - ya[off[lo] : off[lo] + 3]))
-        link_f[j, lay.L_TORN] = max(length - link_f[j, lay.L_L0], link_f[j, lay.L_TORN])
+        # its elongation between the points it is attached to (sim.events)
+        stretch = np.zeros(1)
+        watch = ev.event_table([ev.Event("elongation", ev.LINK_ELONGATION, a=j)])
+        ev.event_values(t, y, model.core(link_f, events=watch), stretch)
+        link_f[j, lay.L_TORN] = max(float(stretch[0]), link_f[j, lay.L_TORN])
         link_f[j, lay.L_TEARING] = 0.0
     else:
         link_f[j, lay.L_ACTIVE] = 0.0

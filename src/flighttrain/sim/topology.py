@@ -9,7 +9,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flighttrain.model import forces
 from flighttrain.model import layout as lay
 from flighttrain.model.build import Model
 from flighttrain.scenario.schema import PARACHUTE_TYPES, Balloon
@@ -109,8 +108,3 @@ def land(topo: Topology, event: ev.Event, y: NDArray[np.float64], model: Model) 
     y[o + 3 : o + 6] = 0.0
     if model.rigid_top and event.a == model.n_nodes - 1:
         y[o + lay.PS_OMEGA : o + lay.PS_OMEGA + 3] = 0.0  # and it stops turning
-
-
-def link_view(model: Model, y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The state as the links see it (model.forces.link_view): a copy."""
-    return forces.link_view(y, model.core()).copy()
