@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import flighttrain
 from conftest import G0, R_HE, scenario_dict
 from flighttrain.model import layout as lay
 from flighttrain.model.build import Model, build_model
@@ -214,3 +215,33 @@ def test_a_small_sphere_moves_as_the_point_balloon(tmp_path: Path) -> None:
     # first order in r: each halving of r halves the gap (to 20 %)
     for a, b in itertools.pairwise(gaps):
         assert 1.6 < a / b < 2.5
+
+
+def test_a_sphere_inflated_by_the_timeline_hangs_its_gondola_by_its_weight(
+    tmp_path: Path,
+) -> None:
+    """The sphere's radius (and so its bottom point) follows an inflation the timeline
+    starts: the tether's tension in the dataset, over the last of 20 s, is the
+    gondola's weight (the tension of a link between the points it is attached to)."""
+    train = _train("sphere")
+    train[2]["inflation"] = {"kind": "radius", "times": [0.0, 1.0], "values": [0.5, 1.0]}
+    # strain-rate damping that makes the bodies' bounces on the links about critical
+    # (a damping ratio would be the segments', of their microgram nodes)
+    train[1]["damping"] = 2.0 * math.sqrt(EA_TETHER / L_TETHER * M_GON) * L_TETHER
+    train[3]["damping"] = 2.0 * math.sqrt(EA_RISER / L_RISER * 20.0) * L_RISER
+    data = scenario_dict(train, altitude=1000.0, t_end=20.0)
+    data["environment"] = _environment(tmp_path)
+    data["timeline"] = [
+        {
+            "name": "fill",
+            "delay": 0.5,
+            "actions": [{"kind": "start_inflation", "target": "balloon"}],
+        }
+    ]
+    ds = flighttrain.simulate(parse_scenario(data))
+    assert ds.attrs["status"] == "complete"
+    assert float(ds.balloon_radius[-1]) == pytest.approx(1.0)
+    last = ds.link_tension.sel(link="tether[0]").where(ds.time > 19.0, drop=True)
+    _, _, m_gon, _, _ = _masses()
+    # the bounces ring down in a few of their periods (under a second)
+    assert float(last.mean()) == pytest.approx(m_gon * G0, rel=1e-3)

@@ -102,7 +102,9 @@ def integrator_settings(model: Model) -> str:
 def build_dataset(model: Model, run: Run) -> xr.Dataset:
     """Assemble the xarray Dataset of a run: states, tensions, angles, events, metadata."""
     t, y = run.t, run.y
-    tensions = diag.link_tensions(model, y, run.link_active, run.link_state, t=run.t)
+    tensions = diag.link_tensions(
+        model, y, run.link_active, run.link_state, t=run.t, bal_f=run.bal_f
+    )
     names = [e.name for e in run.events]
     time, time_index = _dimension("time", t, dict(_TIME_ATTRS))
     axis, axis_index = _dimension("axis", np.array(["x", "y", "z"]), {"long_name": "axis of N"})
@@ -307,7 +309,7 @@ def _add_timeline(ds: xr.Dataset, model: Model, run: Run) -> None:
 
 def _add_ripstitch(ds: xr.Dataset, model: Model, run: Run, tensions: NDArray[np.float64]) -> None:
     """Ripstitch variables (results/ripstitch.py), with units."""
-    r = ripstitch_series(model, run.y, tensions, run.link_state, t=run.t)
+    r = ripstitch_series(model, run.y, tensions, run.link_state, t=run.t, bal_f=run.bal_f)
     names = [model.link_names[j].split("[")[0] for j in r.links]
     ds.coords.update(_labels("ripstitch", names))
     dims = ("time", "ripstitch")

@@ -13,14 +13,18 @@ from flighttrain.physics.jit import jit
 
 
 def attachment_states(
-    model: Model, y: NDArray[np.float64], t: NDArray[np.float64] | None = None
+    model: Model,
+    y: NDArray[np.float64],
+    t: NDArray[np.float64] | None = None,
+    bal_f: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """(lower-end, upper-end) views of the states (n_samples, n_states) as the links see
     them (model.forces.link_view): a link's lower end is read from the first, its upper
     end from the second. With a rigid gondola node 0's position and velocity are those of
     its attachment point H1, with a rigid parachute the top node's those of its
     confluence point, with a finite balloon its bottom (upper ends) or top (lower ends)
-    point, which needs the sample times t [s] (its radius)."""
+    point, which needs the sample times t [s] and the run's balloon table `bal_f` (its
+    radius: a timeline may have started its inflation clock, `Run.bal_f`)."""
     sphere = model.sphere >= 0
     if not (model.rigid or model.rigid_top or sphere):
         return y, y
@@ -29,7 +33,8 @@ def attachment_states(
     times = np.zeros(len(y)) if t is None else np.asarray(t, dtype=float)
     hi = np.empty_like(y)
     lo = np.empty_like(y) if sphere else hi
-    _link_views(times, y, model.core(), hi, lo)
+    table = model.bal_f if bal_f is None or len(bal_f) == 0 else bal_f
+    _link_views(times, y, model.core(bal_f=table), hi, lo)
     return lo, hi
 
 
@@ -55,13 +60,15 @@ def link_tensions(
     active: NDArray[np.bool_],
     link_state: NDArray[np.float64] | None = None,
     t: NDArray[np.float64] | None = None,
+    bal_f: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
     """Tension of every link [N], shape (n_samples, n_links); zero where cut or slack.
 
     `link_state` (n_samples, n_links, 3) holds the ripstitch state columns (L_TORN,
     L_TEARING) and the unstretched length in force at each sample (`Run.link_state`);
-    default: the initial ones. `t`: the sample times [s] (needed with a finite balloon)."""
-    ylo, yhi = attachment_states(model, y, t)
+    default: the initial ones. `t`, `bal_f`: the sample times [s] and the run's balloon
+    table (needed with a finite balloon, `attachment_states`)."""
+    ylo, yhi = attachment_states(model, y, t, bal_f)
     lo = model.link_i[:, lay.LI_LOWER]
     hi = model.link_i[:, lay.LI_UPPER]
     pos_lo, pos_hi = model.layout.positions(ylo), model.layout.positions(yhi)

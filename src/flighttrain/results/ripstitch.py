@@ -46,11 +46,13 @@ def ripstitch_series(
     tension: NDArray[np.float64],
     link_state: NDArray[np.float64],
     t: NDArray[np.float64] | None = None,
+    bal_f: NDArray[np.float64] | None = None,
 ) -> RipstitchSeries:
-    """Elongation, torn length, work and absorbed energy of every ripstitch link (`t`:
-    the sample times [s], needed with a finite balloon)."""
+    """Elongation, torn length, work and absorbed energy of every ripstitch link (`t`,
+    `bal_f`: the sample times [s] and the run's balloon table, needed with a finite
+    balloon)."""
     links = ripstitch_links(model)
-    ylo, yhi = attachment_states(model, y, t)
+    ylo, yhi = attachment_states(model, y, t, bal_f)
     pos_lo, vel_lo = model.layout.positions(ylo), model.layout.velocities(ylo)
     pos, vel = model.layout.positions(yhi), model.layout.velocities(yhi)
     n = len(y)
