@@ -10,6 +10,8 @@ independent derivation, and its limit as a point.
    1e-6.
 2. As its radius and inertia go to zero the sphere's trajectory tends to the point
    balloon's, the difference falling in proportion to the radius.
+3. Large three-dimensional motion without drag or damping keeps the train's energy,
+   computed here from the masses and the attachment geometry.
 """
 
 import itertools
@@ -245,3 +247,96 @@ def test_a_sphere_inflated_by_the_timeline_hangs_its_gondola_by_its_weight(
     _, _, m_gon, _, _ = _masses()
     # the bounces ring down in a few of their periods (under a second)
     assert float(last.mean()) == pytest.approx(m_gon * G0, rel=1e-3)
+
+
+def _energy(model: Model, y: np.ndarray) -> float:
+    """Kinetic + potential energy [J] of the anchored train in still air without drag:
+    translation (the sphere's with its added mass), the shell's rotation, gravity less
+    buoyancy, and the links' elastic energy (zero while slack), from `_masses` and the
+    attachment geometry, not from the model's forces."""
+    m_env, m_gas, m_gon, m_air, m_add = _masses()
+    off = model.layout.node_offset
+    g, b, a = (y[off[k] : off[k] + 3] for k in range(3))
+    vg, vb = y[off[0] + 3 : off[0] + 6], y[off[1] + lay.BS_VEL : off[1] + lay.BS_VEL + 3]
+    q = y[off[1] + lay.BS_QUAT : off[1] + lay.BS_QUAT + 4]
+    w = y[off[1] + lay.BS_OMEGA : off[1] + lay.BS_OMEGA + 3]
+    q0, qv = q[0], q[1:]
+    b3 = np.array([0.0, 0.0, 1.0])
+    b3 = b3 + 2 * q0 * np.cross(qv, b3) + 2 * np.cross(qv, np.cross(qv, b3))  # q b3 q*
+    top, bottom = b + (RADIUS + ABOVE) * b3, b - (RADIUS + BELOW) * b3
+    kinetic = 0.5 * m_gon * vg @ vg + 0.5 * (m_env + m_gas + m_add) * vb @ vb
+    kinetic += 0.5 * (2.0 / 3.0 * m_env * RADIUS**2) * w @ w
+    potential = m_gon * G0 * g[2] + (m_env + m_gas - m_air) * G0 * b[2]
+    for p, r, length, ea in ((a, top, L_RISER, EA_RISER), (bottom, g, L_TETHER, EA_TETHER)):
+        stretch = max(float(np.linalg.norm(p - r)) - length, 0.0)
+        potential += 0.5 * ea / length * stretch**2
+    return float(kinetic + potential)
+
+
+def test_a_tumbling_sphere_conserves_energy(tmp_path: Path) -> None:
+    """Large three-dimensional motion of the anchored train without drag or damping: the
+    gondola thrown sideways, the sphere spinning about all three axes and tilting past
+    45 degrees, its attachment points swinging the links round. The right-hand side,
+    integrated by scipy's DOP853 (an integrator independent of the model's), keeps the
+    energy of `_energy`: a conservation law that checks the rotation's coupling through
+    the attachment points (r x F and the kinematics of the quaternion) at large angles,
+    which the small-oscillation test cannot."""
+    from scipy.integrate import solve_ivp
+
+    model = _model(tmp_path)
+    core = model.core()
+    off = model.layout.node_offset
+    y0 = _equilibrium(model)
+    y0[off[0] + 3 : off[0] + 6] = (2.0, 1.0, 0.5)  # the gondola thrown [m/s]
+    y0[off[1] + lay.BS_VEL : off[1] + lay.BS_VEL + 3] = (-0.5, 0.3, 0.0)
+    y0[off[1] + lay.BS_OMEGA : off[1] + lay.BS_OMEGA + 3] = (4.0, -3.0, 2.0)  # [rad/s]
+
+    def f(t: float, y: np.ndarray) -> np.ndarray:
+        ydot = np.zeros_like(y)
+        rhs(t, y, ydot, core)
+        return ydot
+
+    sol = solve_ivp(f, (0.0, 5.0), y0, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+    assert sol.success
+    ys = sol.sol(np.linspace(0.0, 5.0, 501)).T
+    tilt = [np.degrees(np.arccos(1 - 2 * (y[off[1] + 7] ** 2 + y[off[1] + 8] ** 2))) for y in ys]
+    assert max(tilt) > 45.0  # the sphere turns far from upright: large angles are tested
+    energy = np.array([_energy(model, y) for y in ys])
+    moving = energy[0] - _energy(model, _equilibrium(model))  # what was thrown in, ~100 J
+    # DOP853 at rtol 1e-12 over 5 s, and the quaternion's norm drifting by as much (the
+    # model renormalises it only between CVODE segments): 1e-9 of the motion's energy
+    # (measured 3e-11), against a lever arm or torque in error, which trades energy
+    # with the links at the scale of the motion itself
+    assert np.ptp(energy) < 1e-9 * moving
+
+
+@pytest.mark.parametrize(
+    ("body", "radius"), [("sphere", RADIUS), ("point", RADIUS), ("point", 5.0)]
+)
+def test_the_envelope_clearance_is_the_gondolas_distance_outside_the_sphere(
+    tmp_path: Path, body: str, radius: float
+) -> None:
+    """At the start (links unstretched, the train straight) the gondola hangs the tether's
+    length below the bottom point of a sphere, BELOW + L outside the envelope; below the
+    centre of a point balloon, L - R outside, inside once R > L (the summary warns, a
+    sweep flags it)."""
+    from flighttrain.results.summary import format_summary, summarize
+    from flighttrain.sweep.metrics import case_metrics
+    from flighttrain.sweep.spec import MetricOptions
+
+    train = _train(body, radius=radius)
+    data = scenario_dict(train, altitude=1000.0, t_end=0.2)
+    data["environment"] = _environment(tmp_path)
+    ds = flighttrain.simulate(parse_scenario(data))
+    expected = L_TETHER + BELOW if body == "sphere" else L_TETHER - radius
+    assert list(ds.payload.values) == ["gondola"]
+    # positions of order 1000 m: a few ulp of them
+    assert float(ds.envelope_clearance_m[0, 0]) == pytest.approx(expected, abs=1e-9)
+    s = summarize(ds)
+    flagged = case_metrics(ds, data, MetricOptions())["flag_inside_envelope"]
+    if expected < 0:
+        assert s.inside_envelope["gondola"][0] == 0.0
+        assert s.inside_envelope["gondola"][1] >= -expected - 1e-9
+        assert "gondola inside the balloon's envelope" in format_summary(s) and flagged
+    else:
+        assert not s.inside_envelope and not flagged

@@ -203,6 +203,8 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
         _add_parachute(ds, model, run)
     if model.sphere >= 0:
         _add_sphere(ds, model, run)
+    if len(model.bal_i):
+        _add_envelope_clearance(ds, model)
     if model.rigid:
         _add_gondola(ds, model, run)
     if ripstitch_links(model):
@@ -285,6 +287,28 @@ def _add_sphere(ds: xr.Dataset, model: Model, run: Run) -> None:
         np.degrees(2.0 * np.arctan2(np.hypot(q[:, 1], q[:, 2]), np.hypot(q[:, 0], q[:, 3]))),
         "degree",
         "angle of the balloon's axis b3 from the vertical",
+    )
+
+
+#: the bodies whose place inside a balloon's envelope the model cannot represent: the
+#: payloads (a parachute's recontact is its own event)
+PAYLOAD_KINDS = ("point_mass", "rigid_gondola")
+
+
+def _add_envelope_clearance(ds: xr.Dataset, model: Model) -> None:
+    """Each payload body's distance outside the balloon's envelope, |r - r_b| - R [m]:
+    negative while it is inside the sphere of the current radius, which the model lets
+    happen (no contact between them; a point balloon has its tethers at its centre)."""
+    kinds = node_kinds(model)
+    bodies = [k for k, kind in enumerate(kinds) if kind in PAYLOAD_KINDS]
+    if not bodies:
+        return
+    pos = ds.node_position.values
+    centre = pos[:, [int(model.bal_i[0, lay.BI_NODE])]]
+    gap = np.linalg.norm(pos[:, bodies] - centre, axis=2) - ds.balloon_radius.values[:, None]
+    ds.coords.update(_labels("payload", [model.node_names[k] for k in bodies]))
+    ds["envelope_clearance_m"] = _var(
+        ("time", "payload"), gap, "m", "distance outside the balloon's envelope (< 0: inside)"
     )
 
 

@@ -47,6 +47,9 @@ class Summary:
     phases: list[tuple[str, float]] | None = None
     phase_swing: dict[str, list[SwingStats]] | None = None
     deployment: dict[str, float] | None = None
+    #: payload bodies that went inside the balloon's envelope: body -> (first time [s],
+    #: greatest depth [m]); the model has no contact between them
+    inside_envelope: dict[str, tuple[float, float]] | None = None
 
     def __str__(self) -> str:
         return format_summary(self)
@@ -99,6 +102,20 @@ def _peak_tensions(ds: xr.Dataset) -> dict[str, tuple[float, float]]:
     return peaks
 
 
+def _inside_envelope(ds: xr.Dataset) -> dict[str, tuple[float, float]]:
+    """Payloads with a negative envelope clearance: (first time [s], deepest [m])."""
+    if "envelope_clearance_m" not in ds:
+        return {}
+    t = ds.time.values
+    out = {}
+    for k, name in enumerate(ds.payload.values):
+        gap = ds.envelope_clearance_m.values[:, k]
+        inside = np.flatnonzero(gap < 0.0)
+        if inside.size:
+            out[str(name)] = (float(t[inside[0]]), float(-gap[inside].min()))
+    return out
+
+
 def _phase_windows(ds: xr.Dataset) -> list[tuple[str, float, float]]:
     starts = [float(v) for v in ds.phase_start.values]
     ends = [*starts[1:], float(ds.time.values[-1])]
@@ -142,6 +159,7 @@ def summarize(ds: xr.Dataset) -> Summary:
             if timeline
             else None
         ),
+        inside_envelope=_inside_envelope(ds),
     )
 
 
@@ -239,6 +257,11 @@ def format_summary(s: Summary) -> str:
         lines.append("swing: no body hangs from a support")
     for body in s.past_horizontal:
         lines.append(f"warning: {body} went past horizontal (above its support)")
+    for body, (t_in, depth) in (s.inside_envelope or {}).items():
+        lines.append(
+            f"warning: {body} inside the balloon's envelope from t = {t_in:.2f} s, up to "
+            f"{depth:.2f} m deep (no contact between them is modelled)"
+        )
     if s.phases is not None and s.phase_swing is not None:
         for name, t0 in s.phases:
             lines.append(f"phase {name:<24} from t = {t0:9.3f} s")

@@ -26,6 +26,8 @@ FLAGS = (
     "flag_over_strength",
     "flag_slack_snap",
     "flag_recontact",
+    "flag_past_horizontal",
+    "flag_inside_envelope",
     "flag_controller_saturation",
     "flag_integration_failure",
 )
@@ -228,6 +230,9 @@ def case_metrics(
     # the model's own located event (sim.driver: the released parachute within balloon
     # radius + parachute radius of the balloon), not the sampled clearance above
     out["flag_recontact"] = bool(np.any(ds.event_name.values == "recontact"))
+    out["flag_past_horizontal"] = bool(s.past_horizontal)
+    # a payload inside the balloon's envelope (results.dataset: envelope_clearance_m)
+    out["flag_inside_envelope"] = bool(s.inside_envelope)
     out["flag_controller_saturation"] = bool(
         out["wheel_limited_fraction"] > 0.0 or _gimbal_limited(ds)
     )
