@@ -1,12 +1,13 @@
-"""The benchmark suite: every case, the peers, the targets of issue 8, in one command.
+"""The benchmark suite: every case, the peers, the speed targets (docs/speed.md), in one command.
 
 Run: `make bench`, or `.venv/bin/python bench/suite.py [--quick] [CASE ...]` where CASE
-is one of the flighttrain cases (`descent-fast`, `descent-slow`, `pointing-gust`,
-`descent-fast-{10,20,40,80,160}seg`) or `baseline`, `moordyn`, `fresh-process`; none
-names them all. Prints a table and saves bench/results/suite.json (machine, versions,
-git commit and every figure); a quick or partial run goes to bench/results/runs/ with
-its time in the name, never over the full record. Metrics and the reference runs:
-bench/measure.py; docs/speed.md explains them and records the measured figures.
+is one of the flighttrain cases (`descent-fast`, `descent-slow`, `pointing-gust-paper`,
+`pointing-gust`, `descent-fast-{10,20,40,80,160}seg`) or `baseline`, `moordyn`,
+`fresh-process`; none names them all. Prints a table and saves bench/results/suite.json
+(machine, versions, git commit and every figure); a quick or partial run goes to
+bench/results/runs/ with its time in the name, never over the full record. Metrics and
+the reference runs: bench/measure.py; docs/speed.md explains them and records the
+measured figures.
 
 --quick: one timing per case instead of the best of three, the scaling series over 50 s,
 the researcher baseline over 1 s, MoorDyn at 10 and 20 segments over 5 s.
@@ -149,18 +150,18 @@ def fresh(repeats: int) -> list[dict[str, Any]]:
     """Import plus first run of the presets in fresh processes."""
     from fresh_process import fresh_process
 
-    return [fresh_process(p, repeats) for p in ("descent-fast", "pointing-gust")]
+    return [fresh_process(p, repeats) for p in ("descent-fast", "pointing-gust-paper")]
 
 
 def targets(result: dict[str, Any]) -> list[dict[str, Any]]:
-    """Each target of issue 8 with its measured figure."""
+    """Each speed target with its measured figure."""
     rows = {r["case"]: r for r in result.get("cases", [])}
     out = []
 
     def add(name: str, value: float | None, goal: str, ok: bool | None) -> None:
         out.append({"target": name, "measured": value, "goal": goal, "met": ok})
 
-    for case, goal in (("descent-fast", 200.0), ("pointing-gust", 50.0)):
+    for case, goal in (("descent-fast", 200.0), ("pointing-gust-paper", 50.0)):
         if case in rows:
             rtf = rows[case]["real_time_factor"]
             add(f"{case} real-time factor", rtf, f">= {goal:g}", rtf >= goal)

@@ -1,5 +1,5 @@
 """Benchmark the sweep runner: cases per minute serial vs a local Dask cluster of two
-worker processes, their ratio (issue 7 aims at 1.8 or more), and the scheduler's
+worker processes, their ratio (the aim: 1.8 or more), and the scheduler's
 overhead per case.
 
 Run: `.venv/bin/python bench/sweep.py [N_WORKERS]`. Prints and saves

@@ -1,5 +1,5 @@
 """Bad sweep input is caught before any case runs, with one line naming the parameter,
-and the CLI exits 2 without a traceback (issue 7, "Bad input")."""
+and the CLI exits 2 without a traceback (docs/sweep.md, "The sweep file")."""
 
 from pathlib import Path
 

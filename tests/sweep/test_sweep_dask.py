@@ -1,6 +1,6 @@
 """The sweep on a real local Dask cluster of two worker processes: equal to the serial
 run case by case; complete despite a worker killed mid-sweep; a killed sweep process
-resumed to the same table; a case that raises recorded failed (issue 7)."""
+resumed to the same table; a case that raises recorded failed."""
 
 import os
 import signal

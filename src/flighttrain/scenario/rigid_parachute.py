@@ -1,4 +1,4 @@
-"""The scenario entry of a rigid parachute (paper Sec. II.A; MODEL.md sec. 4; docs/parachute.md).
+"""The scenario entry of a rigid parachute (paper Sec. II.A; docs/parachute.md).
 
 A 6-DOF canopy with added mass and inertia and tangential, normal and pitching-moment
 coefficients vs angle of attack; the top body of a train, its riser hanging from the
@@ -83,7 +83,9 @@ class RigidParachute(Strict):
     #: rows (alpha_deg, C_T, C_N, C_m) replacing the three model fields above
     coefficients: list[CoefficientRow] | None = None
     pitch_damping: Slope = 0.0  #: C_mq on the rate w D / (2 V); < 0 damps
-    axial_added_mass_coefficient: CoefficientOrZero = 1.07  #: k_a (MODEL.md sec. 10)
+    axial_added_mass_coefficient: CoefficientOrZero = (
+        1.07  #: k_a (docs/model.md, "Reference values")
+    )
     normal_added_mass_coefficient: CoefficientOrZero = 0.5  #: k_n (engineering guess)
     added_inertia_coefficient: CoefficientOrZero = 0.2  #: k_J (engineering guess)
 

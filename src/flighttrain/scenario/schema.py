@@ -212,7 +212,7 @@ class Balloon(_Strict):
     lift_gas_fraction: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
     superheat: Superheat = 0.0  #: gas temperature minus ambient [K]
     drag_coefficient: CoefficientOrZero = 0.4  #: C_Db (paper Sec. II.A)
-    #: lateral vortex-shedding coefficient C_s; the paper uses C_Db (MODEL.md sec. 4)
+    #: lateral vortex-shedding coefficient C_s; the paper uses C_Db (docs/model.md, "Forces")
     shedding_coefficient: CoefficientOrZero = 0.4
     strouhal: Coefficient = 0.2  #: Sr (paper Sec. II.A)
     added_mass_coefficient: CoefficientOrZero = 0.5  #: sphere (paper Sec. II.A)
@@ -269,7 +269,7 @@ class Parachute(_Strict):
 
 
 class Tether(_Strict):
-    """A lumped-mass viscoelastic line (paper Sec. II.A-B; MODEL.md sec. 4)."""
+    """A lumped-mass viscoelastic line (paper Sec. II.A-B; docs/model.md, "Forces")."""
 
     type: Literal["tether"]
     name: str
@@ -286,7 +286,7 @@ class Tether(_Strict):
     #: used if given and `damping` is not
     retardation_time: Annotated[float, Field(ge=0.0, le=1e3)] | None = None
     diameter: Annotated[float, Field(ge=0.0, le=10.0)] = 0.0  #: for cross-flow drag [m]; 0 = none
-    drag_coefficient: CoefficientOrZero = 1.2  #: cylinder C_D (MODEL.md sec. 4)
+    drag_coefficient: CoefficientOrZero = 1.2  #: cylinder C_D (docs/model.md, "Forces")
     #: packed: the tether starts this long between its ends [m] (each segment
     #: stowed_length / segments) until a timeline `deploy` action pays it out to `length`
     stowed_length: Length | None = None
@@ -366,7 +366,7 @@ class Initial(_Strict):
 
 
 class Release(_Strict):
-    """The balloon-parachute cut rule (paper Sec. V.A; MODEL.md sec. 7)."""
+    """The balloon-parachute cut rule (paper Sec. V.A; docs/deployment.md)."""
 
     link: str  #: name of the link that is cut (cut at its lower end)
     balloon: str = "balloon"
@@ -377,7 +377,7 @@ class Release(_Strict):
 
 
 class Condition(_Strict):
-    """One condition of a timeline event (MODEL.md sec. 7), located by the integrator.
+    """One condition of a timeline event (docs/deployment.md), located by the integrator.
 
     - `elapsed`: `value` seconds after the event was armed;
     - `altitude_below` / `altitude_above`: `body` crosses the altitude `value` [m];

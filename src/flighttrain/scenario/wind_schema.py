@@ -1,4 +1,4 @@
-"""The `[wind]` section of a scenario (paper Sec. IV; MODEL.md sec. 5; docs/wind.md)."""
+"""The `[wind]` section of a scenario (paper Sec. IV; docs/wind.md)."""
 
 import itertools
 from typing import Annotated, Literal
@@ -23,7 +23,7 @@ class _Strict(BaseModel):
 
 
 class Gust(_Strict):
-    """A discrete gust (paper Sec. V.B: 20 m/s along x for 2 s; MODEL.md sec. 5).
+    """A discrete gust (paper Sec. V.B: 20 m/s along x for 2 s; docs/wind.md).
 
     "rectangular": a step up at `start` and down after `duration`, each edge an
     integrator restart; "one-minus-cosine": speed (1 - cos(2 pi (t - start) / duration))
@@ -69,7 +69,7 @@ class MeanWind(_Strict):
 
 
 class Turbulence(_Strict):
-    """First-order Gauss-Markov turbulence per axis (paper Sec. IV; MODEL.md sec. 5),
+    """First-order Gauss-Markov turbulence per axis (paper Sec. IV; docs/wind.md),
     generated once with the exact discretisation and a seed, then interpolated linearly
     in time (its knots are not restarts: the wind is continuous there)."""
 
@@ -92,12 +92,12 @@ class Turbulence(_Strict):
 
 class Wind(_Strict):
     """Wind seen by every aerodynamic force, W(t, z) = mean(z) + gusts(t) + turbulence(t)
-    + a replayed series(t) (MODEL.md sec. 5); uniform in x and y."""
+    + a replayed series(t) (docs/wind.md); uniform in x and y."""
 
     mean: MeanWind = MeanWind()
     gusts: list[Gust] = []
     turbulence: Turbulence | None = None
-    #: a measured series to replay (CSV or NetCDF, docs/wind.md), linear in time
+    #: a measured series to replay (CSV or NetCDF, docs/wind.md), interpolated in time
     series: str | None = None
     #: the force of the wind's acceleration, rho (V + V_a) DU/Dt, on every body with a
     #: volume (balloon, parachute, a point mass given a volume), and the velocity jump a
