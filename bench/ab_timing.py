@@ -12,6 +12,10 @@ loaded) and then timed three times; the process reports its best wall and CPU ti
 tree, the best and the median over rounds of those bests, the load average before and
 after, and the ratio after / before of the best CPU times. The same steps are checked
 on both sides (the two trees must integrate the same way to be compared).
+
+A case `OLD=NEW` runs preset (or file) OLD in the before tree and NEW in the after tree:
+the same flight under a preset renamed between the two, or the old and the new physics
+of one preset (then the steps differ, and the ratio is that of the two answers' costs).
 """
 
 import argparse
@@ -51,6 +55,12 @@ def _time(src: Path, case: str) -> dict[str, Any]:
     return dict(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
+def _sides(case: str) -> dict[str, str]:
+    """The case each tree runs: `OLD=NEW`, or the same name in both."""
+    before, _, after = case.partition("=")
+    return {"before": before, "after": after or before}
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("before", type=Path)
@@ -60,16 +70,16 @@ def main() -> None:
     p.add_argument("-o", "--output", type=Path, default=HERE / "results" / "ab_timing.json")
     a = p.parse_args()
     trees = {"before": a.before.resolve(), "after": a.after.resolve()}
-    for src in trees.values():  # compile or load the caches once, untimed
+    for name, src in trees.items():  # compile or load the caches once, untimed
         for case in a.cases:
-            _time(src, case)
+            _time(src, _sides(case)[name])
     load_start = os.getloadavg()
     rows: dict[str, dict[str, list[dict[str, Any]]]] = {c: {k: [] for k in trees} for c in a.cases}
     for r in range(a.rounds):
         order = list(trees) if r % 2 == 0 else list(reversed(trees))
         for case in a.cases:
             for name in order:
-                rows[case][name].append(_time(trees[name], case))
+                rows[case][name].append(_time(trees[name], _sides(case)[name]))
     load_end = os.getloadavg()
     summary: dict[str, Any] = {"trees": {k: str(v) for k, v in trees.items()}}
     summary["load_average_1_5_15"] = {"start": load_start, "end": load_end}

@@ -9,7 +9,9 @@ the strain-rate damping C = 2 zeta sqrt(EA rho_l) l0 follows the segment length.
 from flighttrain.scenario.load import load_scenario
 from flighttrain.scenario.schema import Scenario, Tether
 
-PRESETS = ("descent-fast", "descent-slow", "pointing-gust")
+#: pointing-gust-paper is the flight the speed targets were set on (the paper's model,
+#: ideal sensing); pointing-gust is the full model, a harder flight (docs/speed.md)
+PRESETS = ("descent-fast", "descent-slow", "pointing-gust-paper", "pointing-gust")
 SEGMENTS = (10, 20, 40, 80, 160)
 #: the reference run of a case tightens every tolerance by this factor (see docs/speed.md)
 REFERENCE_FACTOR = 1e-3

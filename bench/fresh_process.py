@@ -37,5 +37,5 @@ def fresh_process(preset: str, repeats: int = 3) -> dict[str, Any]:
 
 
 if __name__ == "__main__":
-    for name in sys.argv[1:] or ["descent-fast", "pointing-gust"]:
+    for name in sys.argv[1:] or ["descent-fast", "pointing-gust-paper"]:
         print(fresh_process(name))

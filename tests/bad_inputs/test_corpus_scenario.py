@@ -545,7 +545,9 @@ CASES: dict[str, tuple[str, tuple[str, ...]]] = {
     ),
     "float-below-the-ground": (
         edit(POINTING, ("envelope_mass = 55.50", "envelope_mass = 80.0")),
-        ("initial.altitude = 'float'", "starts down to -1395 m", "below ground_altitude = 0 m"),
+        # the point balloon's -1395 m, 11.1 m lower: the tether hangs from the bottom of
+        # the 22.2-m sphere
+        ("initial.altitude = 'float'", "starts down to -1406.1 m", "below ground_altitude = 0 m"),
     ),
 }
 

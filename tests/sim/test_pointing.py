@@ -53,7 +53,7 @@ def test_float_state_is_a_static_equilibrium() -> None:
 
 def test_gust_edges_are_restarts_and_each_segment_reads_its_own_side() -> None:
     # the windows are the ones the driver's segments get, through Model.args
-    model = build_model(load_scenario("pointing-gust"))
+    model = build_model(load_scenario("pointing-gust-paper"))  # the rectangular gust
     assert {1.0, 3.0} <= set(model.breakpoints)
     window = {seg: model.core(wwin=seg).wwin for seg in [(0.0, 1.0), (1.0, 3.0), (3.0, 30.0)]}
     assert wind(model.wind, wind_time(1.0, window[(0.0, 1.0)]), 2000.0) == (0.0, 0.0, 0.0)
@@ -63,9 +63,15 @@ def test_gust_edges_are_restarts_and_each_segment_reads_its_own_side() -> None:
 
 
 def _paper_model(s: Scenario) -> Scenario:
-    """The paper's model: drag alone, no force of the air's acceleration (so a step gust
-    pushes the balloon through its drag, as in the paper's Figs. 9-10)."""
-    return s.model_copy(update={"wind": s.wind.model_copy(update={"fluid_acceleration": False})})
+    """The paper's model (the preset pointing-gust-paper): a point balloon with the tether
+    at its centre, drag alone (no force of the air's acceleration, so a step gust pushes
+    the balloon through its drag, as in the paper's Figs. 9-10), rectangular gusts."""
+    train = [
+        it.model_copy(update={"body": "point"}) if it.type == "balloon" else it for it in s.train
+    ]
+    gusts = [g.model_copy(update={"shape": "rectangular"}) for g in s.wind.gusts]
+    wind = s.wind.model_copy(update={"fluid_acceleration": False, "gusts": gusts})
+    return s.model_copy(update={"train": train, "wind": wind})
 
 
 def _with_length(s: Scenario, length: float) -> Scenario:
@@ -75,15 +81,18 @@ def _with_length(s: Scenario, length: float) -> Scenario:
     return s.model_copy(update={"train": train})
 
 
-@pytest.fixture(scope="module")
-def tether_pair() -> tuple:
-    long = _paper_model(load_scenario("pointing-tether-length-ideal"))
+@pytest.fixture(scope="module", params=["paper model", "full model"])
+def tether_pair(request: pytest.FixtureRequest) -> tuple:
+    long = load_scenario("pointing-tether-length-ideal")
+    if request.param == "paper model":
+        long = _paper_model(long)
     return flighttrain.simulate(_with_length(long, 5.0)), flighttrain.simulate(long)
 
 
 def test_longer_tether_gives_smaller_oscillations(tether_pair: tuple) -> None:
     # paper Sec. V.B: "the longer the length of the tether ... the smaller the
-    # oscillations of the system" (10 m/s gust, 5 m vs 100 m, Fig. 10a)
+    # oscillations of the system" (10 m/s gust, 5 m vs 100 m, Fig. 10a); it holds in the
+    # full model too (a finite balloon carried by the air, a 1-cos gust)
     short, long = (summarize(ds) for ds in tether_pair)
     assert long.max_swing_deg < 0.5 * short.max_swing_deg
     assert long.pointing["peak_error_arcsec"] < short.pointing["peak_error_arcsec"]
@@ -94,7 +103,7 @@ def test_pointing_error_after_the_paper_gust_is_within_half_an_arcsecond() -> No
     # after the wind gust has acted" (20 m/s along x for 2 s, 5-m tether), in the
     # paper's model: with the air's acceleration on the balloon the step gust is an
     # impulse that whips the gondola round (docs/validation.md, S3)
-    s = summarize(flighttrain.simulate(_paper_model(load_scenario("pointing-gust"))))
+    s = summarize(flighttrain.simulate(load_scenario("pointing-gust-paper")))
     assert s.status == "complete"
     assert s.pointing["post_gust_error_arcsec"] < 0.5
 

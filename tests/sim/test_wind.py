@@ -79,10 +79,8 @@ def _gust_run(restart: bool, max_step: float, max_order: int = 5) -> dict:
     """The paper's step gust in the drag-only model, where a restart at its edges is a
     matter of efficiency, not of the physics (with the air's acceleration on, the edges
     are impulses and must be restarts)."""
-    base = load_scenario("pointing-gust-ideal")
-    base = base.model_copy(
-        update={"wind": base.wind.model_copy(update={"fluid_acceleration": False})}
-    )
+    base = load_scenario("pointing-gust-paper")
+    assert not base.wind.fluid_acceleration and base.wind.gusts[0].shape == "rectangular"
     solver = base.solver.model_copy(
         update={
             "t_end": 8.0,

@@ -97,3 +97,28 @@ def inertial_angle_compare(runs: Sequence[tuple[str, xr.Dataset]], path: Path, t
     ax[0].legend(fontsize=8)
     ax[0].set_title(title, fontsize=9, loc="left")
     return save_figure(fig, path)
+
+
+def model_compare(runs: Sequence[tuple[str, xr.Dataset]], path: Path, title: str) -> Path:
+    """One flight in several models: the balloon's along-wind speed against the wind at
+    the balloon, the gondola's swing, and the tension in the first link above the
+    gondola, run over run (the side-by-side of docs/validation.md, S3)."""
+    fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    for k, (label, ds) in enumerate(runs):
+        t = ds.time.values
+        u = ds.node_velocity.sel(node="balloon").isel(axis=0).values
+        ax[0].plot(t, u, color=f"C{k}", label=label)
+        ax[1].plot(t, ds.swing_angle_xz_deg.values, color=f"C{k}", lw=0.9)
+        ax[2].plot(t, ds.link_tension.isel(link=0).values, color=f"C{k}", lw=0.8)
+    t0, w0 = runs[0][1].time.values, runs[0][1].wind_balloon.isel(axis=0).values
+    ax[0].plot(t0, w0, "k--", lw=0.9, label="wind at the balloon (first run)")
+    ax[0].set_ylabel("balloon speed along x [m/s]")
+    ax[1].set_ylabel("gondola swing x-z [deg]")
+    ax[2].set_ylabel("first-link tension [N]")
+    ax[2].set_yscale("symlog", linthresh=100.0)
+    ax[2].set_xlabel("time [s]")
+    ax[0].legend(fontsize=7)
+    ax[0].set_title(title, fontsize=9, loc="left")
+    for a in ax:
+        a.grid(alpha=0.3)
+    return save_figure(fig, path)
