@@ -185,9 +185,14 @@ def build_dataset(model: Model, run: Run) -> xr.Dataset:
             "status": "complete" if run.complete else "incomplete",
             "message": run.message,
             "wall_time_s": run.wall_time,
-            "steps": run.counters.steps,
-            "rhs_evaluations": run.counters.rhs_evaluations,
-            "jacobian_evaluations": run.counters.jacobian_evaluations,
+            # the train's solver and the released parts' own (sim.detached), summed
+            "steps": run.counters.steps + run.part_counters.steps,
+            "rhs_evaluations": run.counters.rhs_evaluations + run.part_counters.rhs_evaluations,
+            "jacobian_evaluations": (
+                run.counters.jacobian_evaluations + run.part_counters.jacobian_evaluations
+            ),
+            "steps_released_parts": run.part_counters.steps,
+            "released_parts": "; ".join(f"{n} from {t:.6g} s" for n, t, _ in run.detached),
             "integrator": integrator_settings(model),
             "ground_altitude_m": model.scenario.ground_altitude,
             "Conventions": "CF-1.8",

@@ -29,4 +29,8 @@ class Solver(Strict):
     #: "bdf": CVODE's BDF (orders 1-max_order); "esdirk4", "esdirk5": ARKODE's L-stable
     #: ESDIRK methods of order 4 and 5 (they need SUNDIALS' ARKODE library; docs/speed.md)
     method: Literal["bdf", "esdirk4", "esdirk5"] = "bdf"
+    #: a released part that nothing joins to the train any more is integrated as its own
+    #: system (its own step size and Newton iteration); false: it stays in the train's
+    #: coupled system, as one (docs/speed.md)
+    detach_released: bool = True
     max_steps: Annotated[int, Field(ge=100)] = 50_000_000  #: whole run (a runaway guard)

@@ -23,6 +23,7 @@ from flighttrain.model.evaluations import gust_jump
 from flighttrain.model.initial import initial_state
 from flighttrain.model.lookup import table_range
 from flighttrain.sim import contact_events as cse
+from flighttrain.sim import detached as dt
 from flighttrain.sim import events as ev
 from flighttrain.sim import ripstitch_events as rse
 from flighttrain.sim import topology as tp
@@ -76,6 +77,10 @@ class Run:
     phases: list[tuple[str, float]] = field(default_factory=list)
     #: (name, time [s], state) of every timeline event that fired, in order
     fired: list[tuple[str, float, NDArray[np.float64]]] = field(default_factory=list)
+    #: (top node, time [s], states) of each released part integrated as its own system
+    #: from then on (sim.detached), and the work of their solvers (not in `counters`)
+    detached: list[tuple[str, float, int]] = field(default_factory=list)
+    part_counters: Counters = field(default_factory=Counters)
     #: the contact pairs' located onsets, peaks and ends and the changes of their table
     #: (sim.contact_events); None without contact pairs
     contacts: cse.Contacts | None = None
@@ -87,26 +92,18 @@ _STATE_COLS = [lay.L_TORN, lay.L_TEARING, lay.L_L0]
 
 
 def bandwidth(model: Model) -> tuple[int, int]:
-    """Lower and upper bandwidth of the Jacobian from the link topology (a rigid
-    gondola's block couples all its 23 states with the first node above it)."""
-    off = model.layout.node_offset
-    width = 6
-    for lo, hi in model.link_i:
-        width = max(width, abs(int(off[hi]) - int(off[lo])) + 5)
-    if model.rigid:
-        end = int(off[2]) if model.n_nodes > 2 else model.layout.chain_size
-        width = max(width, end - 1)
-    if model.rigid_top:  # the parachute's 13 states with the node below it
-        width = max(width, model.layout.chain_size - 1 - int(off[model.n_nodes - 2]))
-    b = model.sphere
-    if b >= 0:  # a finite balloon's block with the nodes either side of it
-        end = int(off[b + 2]) if b + 2 < model.n_nodes else model.layout.chain_size
-        width = max(width, end - 1 - int(off[max(b - 1, 0)]))
-    return width, width
+    """Lower and upper bandwidth of the Jacobian from the link topology
+    (sim.topology.bandwidth)."""
+    return tp.bandwidth(
+        model.layout.node_offset, model.link_i, model.layout.chain_size, model.rigid,
+        model.rigid_top, model.sphere,
+    )  # fmt: skip
 
 
-def tolerances(model: Model) -> Tolerances:
-    """Per-state absolute tolerances from the scenario (positions, velocities, phase)."""
+def tolerances(model: Model, counted: int | None = None) -> Tolerances:
+    """Per-state absolute tolerances from the scenario (positions, velocities, phase),
+    scaled for an error norm whose states with an error are `counted` of all (default:
+    the chain's; see below)."""
     s = model.scenario.solver
     atol = np.empty(model.layout.size)
     for o in model.layout.node_offset:
@@ -134,7 +131,8 @@ def tolerances(model: Model) -> Tolerances:
     # with no error (no contact) would shrink it by sqrt(chain / size) and loosen the
     # chain's test. Tolerances scaled by that factor keep the chain's test what it is
     # without contact
-    scale = np.sqrt(model.layout.chain_size / model.layout.size)
+    # (and the states of a released part frozen in the train's system, `counted`)
+    scale = np.sqrt((model.layout.chain_size if counted is None else counted) / model.layout.size)
     return Tolerances(
         rtol=s.rtol * scale, atol=atol * scale, max_step=s.max_step, max_steps=s.max_steps,
         max_order=s.max_order, method=s.method,
@@ -310,6 +308,8 @@ class _Integration:
         self.running = True
         self.edges_done: set[float] = set()  #: gust edges whose velocity jump is applied
         self.interrupted = [False]  #: set by Ctrl-C (SIGINT) while integrating
+        self.parts: list[dt.Part] = []  #: released parts integrated on their own
+        self.frozen = 0  #: their states, frozen in the train's system
         self.solver = Solver(
             system(model.layout.size, self.bands), self.tol, self.run.counters,
             self.interrupted, self.progress,
@@ -348,8 +348,16 @@ class _Integration:
         if self.progress is not None:
             self.progress(float(t[-1]))
 
+    def state(self) -> NDArray[np.float64]:
+        """The whole state at t: the train's, with each released part's own (every
+        part is at t between segments)."""
+        y = self.y.copy()
+        for p in self.parts:
+            y[p.states] = p.y
+        return y
+
     def log(self, name: str, reason: str) -> None:
-        self.run.events.append(EventRecord(self.t, name, reason, self.y.copy()))
+        self.run.events.append(EventRecord(self.t, name, reason, self.state()))
 
     def advance_timeline(self, hit: tuple[int, int] | None = None) -> None:
         """Fire what the timeline says is due at t; log it; new tables and stops."""
@@ -362,11 +370,61 @@ class _Integration:
         for name, reason in records:
             self.log(name, reason)
         for f in self.timeline.fired[len(self.run.fired) :]:
-            self.run.fired.append((f.name, f.time, self.y.copy()))
+            self.run.fired.append((f.name, f.time, self.state()))
         self.tabs.link_f, self.tabs.bal_f = new.link_f, new.bal_f
         self.add_stops(
             self.timeline.stops(self.tabs.bal_f) + self.timeline.inflation_knots(self.tabs.bal_f)
         )
+
+    def detach(self) -> None:
+        """Released parts that nothing joins to the train any more leave its system
+        (sim.detached): their nodes frozen at rest in it, each integrated on its own."""
+        model, tabs = self.model, self.tabs
+        if not model.scenario.solver.detach_released:
+            return
+        keep = dt.coupled_nodes(model, self.timeline.pending_items())
+        keep.update(int(n) for p in self.parts for n in p.nodes)
+        found = dt.detachable(model, self.topo.main, tabs.link_f, self.topo.node_f, keep)
+        for nodes in found:
+            own = tolerances(model, counted=model.layout.size)
+            part = dt.Part.start(
+                model, nodes, self.t, self.y, (tabs.link_f, self.topo.node_f, tabs.ctl_f),
+                own, (self.run.part_counters, self.interrupted), (self.t_grid, self.k_out),
+            )  # fmt: skip
+            part.origin = self.state()
+            self.parts.append(part)
+            self.frozen += len(part.states)
+            self.topo.node_f = self.topo.node_f.copy()
+            self.topo.node_f[nodes, lay.N_FIXED] = 1.0
+            off = model.layout.node_offset
+            for i in nodes:  # at rest in the train's system
+                o = int(off[i])
+                self.y[o + 3 : o + int(model.layout.block[i])] = 0.0
+                if model.rigid_top and i == model.n_nodes - 1:
+                    self.y[o + lay.PS_QUAT] = 1.0  # a unit quaternion, frozen
+            self.run.detached.append((model.node_names[int(nodes[-1])], self.t, len(part.states)))
+        if found:
+            counted = model.layout.chain_size - self.frozen
+            self.solver.set_tolerances(tolerances(model, counted=counted))
+
+    def advance_parts(self, t0: float, y0: NDArray[np.float64], step: Advance) -> None:
+        """Each released part to the train's t; its events logged with the train's state
+        at their time between the segment's samples (sim.detached.hermite)."""
+        times = np.concatenate([[t0], step.t])
+        rows = np.concatenate([y0[None], step.y])
+        for p in self.parts:
+            for te, name, reason, own in p.advance(self.t):
+                k = int(np.clip(np.searchsorted(times, te) - 1, 0, len(times) - 2))
+                full = dt.hermite(times[k], rows[k], times[k + 1], rows[k + 1], te,
+                                  self.model.layout)  # fmt: skip
+                full[p.states] = own
+                self.run.events.append(EventRecord(te, name, reason, full))
+            if p.failed is not None:
+                self.run.complete, self.run.message, self.running = False, p.failed, False
+            elif p.interrupted:
+                self.run.complete = False
+                self.run.message = f"interrupted by the user at t = {p.t:.6g} s"
+                self.running = False
 
     def on_event(self, hit: ev.Event) -> None:
         """A located root that is not the timeline's."""
@@ -417,6 +475,7 @@ class _Integration:
         """Open a segment at t and integrate it to its stop or its first event."""
         model, tabs, y, t = self.model, self.tabs, self.y, self.t
         self.advance_timeline()
+        self.detach()
         for name, reason in cse.arm(model, self.contacts, t, y, (tabs.link_f, tabs.bal_f)):
             self.log(name, reason)
         base = _watched(model, self.topo, (tabs.link_f, tabs.bal_f), self.contacts, t, y)
@@ -449,6 +508,7 @@ class _Integration:
             step = Advance(step.t[: bad + 1], step.y[: bad + 1], True, step.message)
         self.store_rows(step.t[:-1], step.y[:-1])
         self.t, self.y = float(step.t[-1]), step.y[-1].copy()
+        self.advance_parts(t, y, step)
         if not step.events and bad is None:
             self.store_due()
         why = _failure(model, self.t, self.y, step, self.run.counters)
@@ -478,6 +538,7 @@ class _Integration:
         links = np.array([f for _, _, f in self.chunks])
         run.link_active = np.repeat(links[:, :, lay.L_ACTIVE] != 0.0, counts, axis=0)
         run.link_state = np.repeat(links[:, :, _STATE_COLS], counts, axis=0)
+        self.splice_parts(run)
         run.bal_f = self.tabs.bal_f
         run.phases = self.timeline.phases()
         if len(self.model.con_i):
@@ -486,6 +547,22 @@ class _Integration:
         if log is not None:
             run.control_times, run.control_torques, run.control_estimates = log
         return run
+
+    def splice_parts(self, run: Run) -> None:
+        """Each released part's own samples in its columns of y (sim.detached.splice: a
+        part that stopped short ends the run's samples there); a released parachute's
+        recontacts with the balloon, found from both trajectories; events in time order."""
+        n = dt.splice(self.parts, run.y[: len(run.t)])
+        if n < len(run.t):
+            run.t, run.y = run.t[:n], run.y[:n]
+            run.link_active, run.link_state = run.link_active[:n], run.link_state[:n]
+            run.complete = False
+        for p in self.parts:
+            hits = dt.part_recontacts(self.model, p, run.t, run.y, self.topo)
+            for tc, (node, balloon, reach), state in hits:
+                hit = ev.Event("recontact", ev.DISTANCE, a=node, b=balloon, value=reach)
+                run.events.append(EventRecord(tc, "recontact", _reason(self.model, hit), state))
+        run.events.sort(key=lambda e: e.time)
 
 
 def integrate(

@@ -191,6 +191,16 @@ class Solver:
         getattr(lib, self._pre + "SetNoInactiveRootWarn")(h.mem)
         self._started = True
 
+    def set_tolerances(self, tol: Tolerances) -> None:
+        """New rtol and atol from the next segment on (a part left the system)."""
+        if len(tol.atol) != self.system.size:
+            raise ValueError(f"atol has {len(tol.atol)} entries for {self.system.size} states")
+        self._tol, atol = tol, self._handles.atol
+        assert atol is not None  # made in __init__
+        sd.vector_array(self.lib, atol, self.system.size)[:] = tol.atol
+        if self._started:
+            self._call("SVtolerances", tol.rtol, atol)
+
     def __enter__(self) -> "Solver":
         return self
 

@@ -311,6 +311,17 @@ class Timeline:
                 bal_f[self._balloon(a.target), lay.B_T0] = t
         return Tables(link_f, bal_f)
 
+    def pending_items(self) -> set[str]:
+        """The train items (bodies, links, balloons) that an event still to fire names,
+        in a condition or an action."""
+        out: set[str] = set()
+        for s in self.steps:
+            if s.fired_at is None:
+                out.update(a.target for a in s.spec.actions)
+                for c in s.spec.conditions:
+                    out.update(n for n in (c.body, c.other, c.link) if n is not None)
+        return out
+
     def inflation_knots(self, bal_f: NDArray[np.float64]) -> list[float]:
         """Absolute times of the inflation knots of balloons started by the timeline."""
         out: list[float] = []

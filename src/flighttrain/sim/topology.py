@@ -108,9 +108,49 @@ def land(topo: Topology, event: ev.Event, y: NDArray[np.float64], model: Model) 
     """A released part's node (a rigid body: its mass centre, where the events measure
     bodies) reached the ground: it stays there (a fixed node)."""
     topo.node_f = topo.node_f.copy()
-    topo.node_f[event.a, lay.N_FIXED] = 1.0
-    o = int(model.layout.node_offset[event.a])
-    y[o + 2] = model.scenario.ground_altitude
-    y[o + 3 : o + 6] = 0.0
-    if model.rigid_top and event.a == model.n_nodes - 1:
-        y[o + lay.PS_OMEGA : o + lay.PS_OMEGA + 3] = 0.0  # and it stops turning
+    top = model.rigid_top and event.a == model.n_nodes - 1
+    at_rest(topo.node_f, y, event.a, int(model.layout.node_offset[event.a]), top,
+            model.scenario.ground_altitude)  # fmt: skip
+
+
+def at_rest(
+    node_f: NDArray[np.float64],
+    y: NDArray[np.float64],
+    node: int,
+    offset: int,
+    rigid_body: bool,
+    ground: float,
+) -> None:
+    """Node `node` (states from y[offset]) on the ground altitude [m] at rest, fixed in
+    node_f; a rigid parachute (`rigid_body`) also stops turning."""
+    node_f[node, lay.N_FIXED] = 1.0
+    y[offset + 2] = ground
+    y[offset + 3 : offset + 6] = 0.0
+    if rigid_body:
+        y[offset + lay.PS_OMEGA : offset + lay.PS_OMEGA + 3] = 0.0
+
+
+def bandwidth(
+    node_off: NDArray[np.int64],
+    link_i: NDArray[np.int64],
+    end: int,
+    rigid: bool,
+    rigid_top: bool,
+    sphere: int,
+) -> tuple[int, int]:
+    """Lower and upper bandwidth of the Jacobian of a chain whose node i starts at
+    node_off[i] of `end` chain states, from its links `link_i` (a rigid gondola's block
+    couples all its 23 states with the first node above it; a rigid parachute's 13 with
+    the node below it; a finite balloon's 13 with the nodes either side of it)."""
+    n = len(node_off)
+    width = 6
+    for lo, hi in link_i:
+        width = max(width, abs(int(node_off[hi]) - int(node_off[lo])) + 5)
+    if rigid:
+        width = max(width, (int(node_off[2]) if n > 2 else end) - 1)
+    if rigid_top:
+        width = max(width, end - 1 - int(node_off[n - 2]))
+    if sphere >= 0:
+        stop = int(node_off[sphere + 2]) if sphere + 2 < n else end
+        width = max(width, stop - 1 - int(node_off[max(sphere - 1, 0)]))
+    return width, width
