@@ -62,3 +62,24 @@ def test_trajectories_agree(runs: tuple[mp.Trajectory, mp.Trajectory]) -> None:
     # from the first step on: MoorDyn has no tension output before it has stepped
     top = ft.top_tension[1:]
     assert abs(md.top_tension[1:] - top).max() < 0.01 * top.max()
+
+
+def test_the_fixed_tolerance_is_the_documented_default() -> None:
+    """The comparison's one tolerance is what a user gets without tuning: the schema's
+    default, for every segment count (fixed in the bench, not chosen from a ladder)."""
+    from flighttrain.scenario.solver_schema import Solver
+
+    solver = mp.scenario(replace(CASE, segments=80), mp.FIXED_TOL).solver
+    for name in ("rtol", "atol_position", "atol_velocity"):
+        assert Solver.model_fields[name].default == mp.FIXED_TOL == getattr(solver, name)
+
+
+def test_both_sides_report_set_up_and_run_apart(
+    runs: tuple[mp.Trajectory, mp.Trajectory],
+) -> None:
+    """Each run carries its set-up, its run and their total, wall and CPU (the values
+    are the machine's; only their bookkeeping is checked)."""
+    for tr in runs:
+        for clock in ("wall", "cpu"):
+            parts = tr.timing[f"setup_{clock}_s"] + tr.timing[f"run_{clock}_s"]
+            assert parts == pytest.approx(tr.timing[f"total_{clock}_s"], rel=1e-9, abs=1e-12)
