@@ -138,12 +138,18 @@ def moordyn(segments: tuple[int, ...], window: float, repeats: int) -> dict[str,
         import moordyn as _  # noqa: F401
     except ImportError:
         return {"skipped": "moordyn not installed (pip install -e '.[bench]')"}
-    rows = [
-        mp.compare(replace(mp.Pendulum(), segments=n, t_end=window, release=release), repeats)
+    cases = [
+        replace(mp.Pendulum(), segments=n, t_end=window, release=release)
         for release in mp.RELEASES
         for n in segments
     ]
-    return {"window_s": window, "cfl": mp.MOORDYN_CFL, "scheme": "RK4", "cases": rows}
+    return {
+        "window_s": window, "cfl": mp.MOORDYN_CFL, "scheme": "RK4", "tolerance": mp.FIXED_TOL,
+        # the comparison: one tolerance fixed beforehand, set-up counted on both sides
+        "fixed": [mp.fixed_tolerance(p, max(repeats, 1)) for p in cases],
+        # readings of flighttrain's error-against-cost curve (its tolerance ladder)
+        "cases": [mp.compare(p, repeats) for p in cases],
+    }  # fmt: skip
 
 
 def fresh(repeats: int) -> list[dict[str, Any]]:
@@ -183,15 +189,17 @@ def targets(result: dict[str, Any]) -> list[dict[str, Any]]:
             "<= 1",
             sc["loglog_slope"] <= 1.0,
         )
+    for r in result.get("moordyn", {}).get("fixed", []):
+        case = f"MoorDyn, {r['release']} release, {r['segments']} seg"
+        tol = r["flighttrain"]["rtol"]
+        s = r["ratio_cpu"]
+        add(f"CPU speed-up over {case}, tolerance {tol:g}, set-up counted", s, ">= 10", s >= 10.0)
     md = result.get("moordyn", {}).get("cases")
-    if md:
+    if md:  # the ladder's readings, picked after the runs: not targets
         for r in md:
             case = f"MoorDyn, {r.get('release', 'slack')} release, {r['segments']} seg"
             s = r["speedup_at_matched_accuracy"]  # None: no rtol of the ladder got there
-            add(f"speed-up over {case}, equal error", s, ">= 10", s is not None and s >= 10.0)
-            s = r["speedup_at_accuracy"]
-            add(f"speed-up over {case}, 1 mm", s, ">= 10",
-                None if s is None else s >= 10.0)  # fmt: skip
+            add(f"ladder reading: speed-up over {case}, equal error", s, "(reading)", None)
             e = r.get("finest_error_at_a_tenth_m")
             add(f"finest error in a tenth of {case} [m]", e, "(reading)", None)
     for r in result.get("fresh_process", []):
@@ -258,7 +266,7 @@ def main(argv: list[str]) -> int:
             if full
             else measure.RESULTS / "runs" / f"moordyn-{stamp}.png"
         )
-        mp.plot_work_precision(md, str(fig))
+        mp.plot_work_precision(md, str(fig), result["moordyn"].get("fixed"))
         print(f"saved {fig}")
     return 0
 

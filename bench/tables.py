@@ -50,6 +50,23 @@ def targets(r: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
+def moordyn_fixed(r: dict[str, Any]) -> str:
+    """The comparison at one tolerance fixed beforehand, set-up counted on both sides."""
+    out = [
+        "| release | segments | flighttrain CPU s | MoorDyn CPU s | ratio CPU (wall) "
+        "| flighttrain error m | MoorDyn error m |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in r["moordyn"]["fixed"]:
+        f, m = c["flighttrain"], c["moordyn"]
+        out.append(
+            f"| {c['release']} | {c['segments']} | {f['total_cpu_s']:.4f} | {m['total_cpu_s']:.3f} "
+            f"| {c['ratio_cpu']:.3g} ({c['ratio_wall']:.3g}) | {_sci(f['error_m'])} "
+            f"| {_sci(m['error_m'])} |"
+        )
+    return "\n".join(out)
+
+
 def moordyn(r: dict[str, Any]) -> str:
     md = r["moordyn"]["cases"]
     out = [
@@ -83,6 +100,8 @@ def main(argv: list[str]) -> int:
     p = r["provenance"]
     print(f"<!-- {path.name}: commit {p['git_commit'][:7]}, {p['date']} -->\n")
     print(cases(r), targets(r), sep="\n\n")
+    if "moordyn" in r and "fixed" in r["moordyn"]:
+        print(moordyn_fixed(r))
     if "moordyn" in r and "cases" in r["moordyn"]:
         print()
         print(moordyn(r))
