@@ -61,6 +61,10 @@ def timed(scenario: Any) -> dict[str, Any]:
         "cpu_s": best, "wall_s": wall, "complete": run.complete,
         "train_steps": run.counters.steps, "part_steps": run.part_counters.steps,
         "steps": run.counters.steps + run.part_counters.steps,
+        "rhs_evaluations": run.counters.rhs_evaluations + run.part_counters.rhs_evaluations,
+        "jacobian_evaluations": (
+            run.counters.jacobian_evaluations + run.part_counters.jacobian_evaluations
+        ),
         "train_states": model.layout.size,
     }  # fmt: skip
 
