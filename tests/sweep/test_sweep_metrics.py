@@ -7,8 +7,15 @@ import numpy as np
 import pytest
 
 from flighttrain.api import simulate
-from flighttrain.scenario.load import parse_scenario
-from flighttrain.sweep.metrics import slack_episodes, swing_decay_rate
+from flighttrain.scenario.load import load_scenario, parse_scenario
+from flighttrain.sweep.metrics import (
+    inflation_end,
+    slack_episodes,
+    slack_mask,
+    slack_time,
+    snap_tension,
+    swing_decay_rate,
+)
 from flighttrain.sweep.runner import load_sweep
 from flighttrain.sweep.worker import Task, run_case
 from sweep.sweep_helpers import write_sweep
@@ -90,3 +97,46 @@ def test_slack_episodes_count_taut_to_slack_after_first_loading() -> None:
     active = np.ones_like(ten)
     active[8:] = 0.0
     assert slack_episodes(ten, active) == (1, 4)
+
+
+def _slack_then_snap() -> tuple[np.ndarray, np.ndarray]:
+    """A hand-made two-segment link on a 0.02-s grid over 0-4 s: unloaded (slack) at the
+    start until 0.1 s, taut at 50 N, then slack over [1.0, 1.5) s (segment 1 at zero), a
+    snap of 300 N at 1.56 s, taut at 50 N, slack again over [3.0, 3.2) s, then a 120-N
+    snap at 3.3 s and 50 N to the end. Slack after loading: 0.5 + 0.2 = 0.7 s."""
+    t = np.round(np.arange(0.0, 4.0 + 1e-9, 0.02), 10)
+    ten = np.full((t.size, 2), 50.0)
+    ten[t < 0.1] = 0.0
+    ten[(t >= 1.0) & (t < 1.5), 1] = 0.0
+    ten[np.isclose(t, 1.56)] = 300.0
+    ten[(t >= 3.0) & (t < 3.2), 0] = 0.0
+    ten[np.isclose(t, 3.3)] = 120.0
+    return t, ten
+
+
+def test_slack_time_and_snap_tension_of_a_hand_made_link() -> None:
+    t, ten = _slack_then_snap()
+    slack = slack_mask(ten, np.ones_like(ten))
+    assert slack_time(t, slack) == pytest.approx(0.7, abs=1e-12)  # 25 + 10 intervals
+    assert slack_time(t, slack, after=2.0) == pytest.approx(0.2, abs=1e-12)
+    assert slack_time(t, slack, after=3.5) == 0.0
+    # the initial unloaded stretch is not slack: only the two episodes count
+    assert slack_episodes(ten, np.ones_like(ten)) == (2, 50)
+    assert snap_tension(t, ten.max(axis=1), slack) == 300.0
+    # in a 0.05-s window both snaps are missed (0.06 s and 0.1 s after re-tautening)
+    assert snap_tension(t, ten.max(axis=1), slack, window=0.05) == 50.0
+
+
+def test_snap_tension_without_slack_is_nan() -> None:
+    t = np.arange(0.0, 1.0, 0.02)
+    ten = np.full((t.size, 1), 10.0)
+    assert np.isnan(snap_tension(t, ten[:, 0], slack_mask(ten, np.ones_like(ten))))
+
+
+def test_inflation_end_is_the_presets_table_end() -> None:
+    # descent-fast-paper: radius table [0, 5] s; descent-slow: gas-mass table [0, 100] s
+    fast = load_scenario("descent-fast-paper").model_dump(mode="json")
+    slow = load_scenario("descent-slow").model_dump(mode="json")
+    assert inflation_end(fast) == 5.0
+    assert inflation_end(slow) == 100.0
+    assert inflation_end({"train": [{"type": "point_mass"}]}) == 0.0

@@ -2,8 +2,8 @@
 
 The swing and peak-tension numbers are those of `flighttrain.results.summary.summarize`;
 this module adds what a sweep compares across cases: the swing's decay rate, minimum
-tension, margin to strength, slack events and snap loads, event times, pointing error
-RMS, and the failure flags. Column names carry the unit; per-link columns end in
+tension, margin to strength, slack events, slack time and snap loads, event times,
+pointing error RMS, and the failure flags (whipping among them). Column names carry the unit; per-link columns end in
 `.LINK` (the link's name in the train).
 """
 
@@ -26,6 +26,7 @@ MIN_PEAKS = 3
 FLAGS = (
     "flag_over_strength",
     "flag_slack_snap",
+    "flag_whipping",
     "flag_recontact",
     "flag_past_horizontal",
     "flag_inside_envelope",
@@ -35,8 +36,16 @@ FLAGS = (
 
 #: the events that cut the balloon-parachute link (flighttrain.sim.events)
 RELEASE_EVENTS = ("release_slack", "release_altitude")
+#: a snap load is the largest tension within this time of a slack link turning taut
+#: again [s]: several axial periods of the presets' tethers (2 pi sqrt(m L / EA) = 0.24 s
+#: for a 5-kg gondola on 20 m of 66-kN cord), far below a pendulum period (9 s)
+SNAP_WINDOW_S = 0.5
+#: whipping: some link slack for longer than this in all after the inflation ends [s]
+#: (docs/sweep.md: a taut pendulum is never slack; a whipping one is for tens of seconds)
+WHIP_SLACK_S = 1.0
 
 Array = NDArray[np.float64]
+Mask = NDArray[np.bool_]
 
 
 class MetricError(ValueError):
@@ -74,25 +83,63 @@ def _link_groups(ds: xr.Dataset) -> dict[str, list[int]]:
     return groups
 
 
+def slack_mask(tension: Array, active: Array) -> Mask:
+    """Samples where a link (its segments' tensions (time, seg)) is slack: some active
+    segment at zero tension, counted from the first sample it is fully taut on (a link
+    still unloaded at the start is not slack; a cut one, inactive, is neither)."""
+    on = active.astype(bool)
+    live = on.any(axis=1)
+    slack = live & np.any(on & (tension <= 0.0), axis=1)
+    seen_taut = np.maximum.accumulate(live & ~slack)
+    return np.asarray(slack & seen_taut)
+
+
 def slack_episodes(tension: Array, active: Array) -> tuple[int, int | None]:
     """Slack episodes of one link (its segments' tensions (time, seg)): the number of
     samples where it turns slack (some active segment at zero tension) after having
     been fully taut, and the sample of the first."""
-    on = active.astype(bool)
-    live = on.any(axis=1)
-    slack = live & np.any(on & (tension <= 0.0), axis=1)
-    taut = live & ~slack
-    seen_taut = np.maximum.accumulate(taut)
-    onset = slack[1:] & ~slack[:-1] & seen_taut[:-1]
-    starts = np.flatnonzero(onset) + 1
+    slack = slack_mask(tension, active)
+    starts = np.flatnonzero(slack[1:] & ~slack[:-1]) + 1
     return int(starts.size), (int(starts[0]) if starts.size else None)
 
 
-def _link_metrics(ds: xr.Dataset, s: Summary, options: MetricOptions) -> dict[str, Any]:
+def slack_time(t: Array, slack: Mask, after: float = -np.inf) -> float:
+    """Time [s] a link is slack: each slack sample counts for the interval to the next
+    sample, over the intervals that start at or after `after`."""
+    dt = np.diff(t)
+    return float(dt[slack[:-1] & (t[:-1] >= after)].sum())
+
+
+def snap_tension(t: Array, tension: Array, slack: Mask, window: float = SNAP_WINDOW_S) -> float:
+    """The largest tension [N] (`tension` per sample, the link's largest segment) within
+    `window` seconds of a slack link turning taut again, over every episode; NaN if it
+    never turns taut after a slack one."""
+    ends = np.flatnonzero(slack[:-1] & ~slack[1:]) + 1
+    peak = float("nan")
+    for k in ends:
+        stop = np.searchsorted(t, t[k] + window, side="right")
+        v = float(np.nanmax(tension[k:stop]))
+        peak = v if np.isnan(peak) or v > peak else peak
+    return peak
+
+
+def inflation_end(scenario: dict[str, Any]) -> float:
+    """When the balloon's inflation table ends [s] (its last time, counted from the run's
+    start); 0 without a balloon."""
+    ends = [float(it["inflation"]["times"][-1]) for it in scenario.get("train", [])
+            if it.get("type") == "balloon"]  # fmt: skip
+    return max(ends, default=0.0)
+
+
+def _link_metrics(
+    ds: xr.Dataset, s: Summary, options: MetricOptions, scenario: dict[str, Any]
+) -> dict[str, Any]:
     out: dict[str, Any] = {}
+    t = ds.time.values
     tension = ds.link_tension.values
     active = ds.link_active.values
-    over = snap = False
+    late = inflation_end(scenario)
+    over = snap = whip = False
     for name, idx in _link_groups(ds).items():
         ten, act = tension[:, idx], active[:, idx]
         worst = np.where(act.astype(bool), ten, np.nan)
@@ -106,6 +153,12 @@ def _link_metrics(ds: xr.Dataset, s: Summary, options: MetricOptions) -> dict[st
             over |= margin < 0.0
         count, first = slack_episodes(ten, act)
         out[f"slack_events.{name}"] = count
+        slack = slack_mask(ten, act)
+        out[f"slack_time_s.{name}"] = slack_time(t, slack)
+        late_slack = out[f"slack_time_after_inflation_s.{name}"] = slack_time(t, slack, late)
+        whip |= late_slack > WHIP_SLACK_S
+        largest = np.nanmax(np.where(act.astype(bool), ten, -np.inf), axis=1)
+        out[f"snap_tension_N.{name}"] = snap_tension(t, largest, slack)
         ratio = float("nan")
         if first is not None:
             typical = float(np.nanmedian(np.nanmax(worst[live], axis=1)))
@@ -115,6 +168,7 @@ def _link_metrics(ds: xr.Dataset, s: Summary, options: MetricOptions) -> dict[st
         out[f"snap_ratio.{name}"] = ratio
     out["flag_over_strength"] = bool(over)
     out["flag_slack_snap"] = bool(snap)
+    out["flag_whipping"] = bool(whip)
     return out
 
 
@@ -242,7 +296,7 @@ def case_metrics(
         "swing_decay_rate_per_s": swing_decay_rate(ds.time.values, ds.swing_angle_deg.values),
         "t_final_s": float(ds.time.values[-1]),
     }
-    out.update(_link_metrics(ds, s, options))
+    out.update(_link_metrics(ds, s, options, scenario))
     for name, tv in s.events:
         out.setdefault(f"event_time_s.{name}", tv)
     out.update(_pointing(ds, s))
