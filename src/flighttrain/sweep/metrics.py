@@ -3,8 +3,8 @@
 The swing and peak-tension numbers are those of `flighttrain.results.summary.summarize`;
 this module adds what a sweep compares across cases: the swing's decay rate, minimum
 tension, margin to strength, slack events, slack time and snap loads, event times,
-pointing error RMS, and the failure flags (whipping among them). Column names carry the unit; per-link columns end in
-`.LINK` (the link's name in the train).
+pointing error RMS, and the failure flags (whipping among them). Column names carry the
+unit; per-link columns end in `.LINK` (the link's name in the train).
 """
 
 from typing import Any
