@@ -47,7 +47,7 @@ def _value(v: Any) -> Any:
     if isinstance(v, np.integer):
         return int(v)
     if isinstance(v, float | np.floating):
-        return None if not math.isfinite(float(v)) else round(float(v), 6)
+        return None if not math.isfinite(float(v)) else float(f"{float(v):.6g}")
     return v
 
 
@@ -99,8 +99,10 @@ def draw_map(ax: plt.Axes, m: pd.DataFrame, title: str, norm: LogNorm) -> Any:
     for _, r in m.iterrows():
         i, j = drags.index(r[DRAG]), durs.index(r[DUR])
         whip = _flag(r, "flag_whipping")
-        if r["status"] == "complete":
-            txt = f"{r['residual_swing_deg']:.3g}"
+        done = r["status"] == "complete"
+        res = max(float(r["residual_swing_deg"]), norm.vmin) if done else norm.vmin
+        if done:
+            txt = f"{r['residual_swing_deg']:.3g}\n({r['max_swing_deg']:.0f})"
         elif r["status"] == "missing":
             txt = "?"
         else:
@@ -108,8 +110,8 @@ def draw_map(ax: plt.Axes, m: pd.DataFrame, title: str, norm: LogNorm) -> Any:
             ax.add_patch(plt.Rectangle((j, i), 1, 1, color="0.8"))
         if whip:
             ax.add_patch(plt.Rectangle((j, i), 1, 1, fill=False, hatch="xx", ec="red", lw=0))
-        ax.text(j + 0.5, i + 0.5, txt, ha="center", va="center", fontsize=8,
-                color="white" if r["status"] == "complete" else "black",
+        ax.text(j + 0.5, i + 0.5, txt, ha="center", va="center", fontsize=7.5,
+                color="white" if done and norm(res) < 0.6 else "black",
                 fontweight="bold" if whip else "normal")  # fmt: skip
     ax.set_xticks(np.arange(len(durs)) + 0.5, [f"{d:g}" for d in durs])
     ax.set_yticks(np.arange(len(drags)) + 0.5, [f"{g:g}" for g in drags])
@@ -121,16 +123,17 @@ def draw_map(ax: plt.Axes, m: pd.DataFrame, title: str, norm: LogNorm) -> Any:
 
 def map_figure(t: pd.DataFrame, path: Path, name: str) -> None:
     """Point and sphere panels of one sweep's map."""
-    fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.6))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
     done = t[(t["role"] == "map") & (t["status"] == "complete")]["residual_swing_deg"]
     lo = max(0.1, float(done.min())) if len(done) else 0.1
-    norm = LogNorm(vmin=lo, vmax=180.0)
+    norm = LogNorm(vmin=lo, vmax=max(float(done.max()) if len(done) else 180.0, 2 * lo))
     im = None
     for ax, body in zip(axes, ("point", "sphere"), strict=True):
         im = draw_map(ax, map_cells(t, body), f"{name}, {body} balloon", norm)
     fig.colorbar(im, ax=axes, label="residual swing [deg] (last quarter of the run)")
-    fig.suptitle("residual gondola swing; red x hatching: whipping (tether slack > 1 s "
-                 "after the inflation); cap: step cap reached", fontsize=9)  # fmt: skip
+    fig.suptitle("each cell: residual (maximum) gondola swing [deg]; red x hatching: whipping "
+                 "(tether slack > 1 s after the inflation); cap: step cap reached; ?: not run",
+                 fontsize=9)  # fmt: skip
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -166,7 +169,8 @@ def cut_figure(t: pd.DataFrame, path: Path) -> None:
         ax.set_ylabel("residual swing [deg]")
     axes[0].legend(fontsize=7)
     fig.suptitle("paper's literal set-up (point balloon), one parameter at a time "
-                 "(grey: the preset's value; red x: whipping)", fontsize=9)  # fmt: skip
+                 "(grey: the preset's value; red x: whipping; a zero swing drawn at 0.01)",
+                 fontsize=9)  # fmt: skip
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -250,7 +254,68 @@ def report(tables: dict[str, pd.DataFrame], timings: dict[str, Any]) -> int:
             "cases": case_rows(t),
         }
     cut_figure(tables["paper"], FIGS / "s1-cuts.png")
+    print(markdown(tables))
     out = HERE / "results" / "s1_inflation_map.json"
     out.write_text(json.dumps(result, indent=1))
     print(f"\nsaved {out}")
     return 0
+
+
+def _cell(r: pd.Series) -> str:
+    """A map cell for the docs: residual (max) swing [deg], W for whipping."""
+    w = " W" if _flag(r, "flag_whipping") else ""
+    if r["status"] == "complete":
+        return f"{r['residual_swing_deg']:.1f} ({r['max_swing_deg']:.0f}){w}"
+    return ("capped" if r["status"] == "incomplete" else "not run") + w
+
+
+def cut_table(t: pd.DataFrame) -> list[str]:
+    """The cuts as residual (max) swing per level and (inflation, drag) pair."""
+    point = t[t[BODY] == "point"]
+    base = {p: base_level(t, p) for p in CUTS}
+    pairs = [(d, g) for d in (5.0, 100.0) for g in (0.0, 0.25)]
+    lines = ["\ncuts (literal, point balloon): residual (max) swing [deg], W whipping\n"]
+    lines.append("| parameter | " + " | ".join(f"{d:g} s, {g:g} m^2" for d, g in pairs) + " |")
+    lines.append("|---" * (len(pairs) + 1) + "|")
+    for param, levels in CUTS.items():
+        for v in sorted([*levels, base[param]]):
+            cells = []
+            for d, g in pairs:
+                p = {**base, param: v, DUR: d, DRAG: g, RTOL: 1e-6, SEG: 20}
+                r = _same(point, p)
+                cells.append(_cell(r.iloc[0]) if len(r) else "not run")
+            lines.append(f"| {CUT_LABELS[param]} {v:g} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def markdown(tables: dict[str, pd.DataFrame]) -> str:
+    """The docs' tables: each map as residual (max) swing, and the convergence rows."""
+    lines = []
+    for which, t in tables.items():
+        for body in ("point", "sphere"):
+            m = map_cells(t, body)
+            durs = sorted(m[DUR].unique())
+            lines.append(f"\n{which}, {body} balloon: residual (max) swing [deg], W whipping\n")
+            lines.append("| drag area | " + " | ".join(f"{d:g} s" for d in durs) + " |")
+            lines.append("|---" * (len(durs) + 1) + "|")
+            for g, grp in m.groupby(DRAG):
+                by = {r[DUR]: r for _, r in grp.iterrows()}
+                lines.append(f"| {g:g} m^2 | " + " | ".join(_cell(by[d]) for d in durs) + " |")
+    lines += cut_table(tables["paper"])
+    lines.append("\nconvergence: value at the variant - value at rtol 1e-6, 20 segments\n")
+    keys = ["residual_swing_deg", "max_swing_deg", "peak_tension_N", "snap_tension_N",
+            "slack_after_inflation_s"]  # fmt: skip
+    lines.append("| case | variant | whipping (both) | " + " | ".join(keys) + " |")
+    lines.append("|---" * (len(keys) + 3) + "|")
+    for which, t in tables.items():
+        for c in convergence(t):
+            head = f"| {which} {c['inflation_s']:g} s, drag {c['drag_area_m2']:g} "
+            var = f"| rtol {c['rtol']:g}, {c['segments']} seg "
+            if c.get("difference") is None:
+                lines.append(head + var + f"| {c['status']} |" + " |" * len(keys))
+                continue
+            d, ref = c["difference"], c["reference"]
+            agree = "agrees" if d["whipping_agrees"] else "DIFFERS"
+            vals = " | ".join("-" if d[k] is None else f"{d[k]:+.3g}" for k in keys)
+            lines.append(head + var + f"| {ref['whipping']}, {agree} | {vals} |")
+    return "\n".join(lines)
