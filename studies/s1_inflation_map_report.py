@@ -265,7 +265,7 @@ def _cell(r: pd.Series) -> str:
     """A map cell for the docs: residual (max) swing [deg], W for whipping."""
     w = " W" if _flag(r, "flag_whipping") else ""
     if r["status"] == "complete":
-        return f"{r['residual_swing_deg']:.1f} ({r['max_swing_deg']:.0f}){w}"
+        return f"{r['residual_swing_deg']:.3g} ({r['max_swing_deg']:.3g}){w}"
     return ("capped" if r["status"] == "incomplete" else "not run") + w
 
 
