@@ -114,15 +114,19 @@ def test_ctrl_c_mid_integration_writes_the_samples_so_far(tmp_path: Path) -> Non
     300-s Mars deployment takes far longer): the run stops at the next output time and
     its samples are written."""
     out = tmp_path / "out"
+    # announced from the first segment, where the driver's Ctrl-C handler is in place
+    # (announced before the call, a loaded machine can deliver the signal before it)
     child = """
 import sys
-import flighttrain.api as api
 from flighttrain.cli import main
-real = api.integrate
-def announced(*args, **kwargs):
-    print("integrating", flush=True)
-    return real(*args, **kwargs)
-api.integrate = announced
+from flighttrain.sim import driver
+real = driver._Integration.segment
+def announced(self):
+    if not getattr(announced, "done", False):
+        announced.done = True
+        print("integrating", flush=True)
+    return real(self)
+driver._Integration.segment = announced
 sys.exit(main(sys.argv[1:]))
 """
     text = preset_text("mars-deployment").replace("t_end = 1500.0", "t_end = 300.0")
