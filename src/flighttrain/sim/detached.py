@@ -177,9 +177,8 @@ class Part:
                 o = int(self.core.node_off[hit.a])
                 rigid = self.core.par_f.shape[0] > 0 and hit.a == len(self.nodes) - 1
                 tp.at_rest(self.core.node_f, self.y, hit.a, o, rigid, hit.value)
-                name = self.model.node_names[int(self.nodes[hit.a])]
-                out.append((self.t, "landed", f"{name} (released) reached the ground and "
-                            "stays there", self.y.copy()))  # fmt: skip
+                full = ev.Event(hit.name, hit.kind, a=int(self.nodes[hit.a]), value=hit.value)
+                out.append((self.t, hit.name, str(tp.reason(self.model, full)), self.y.copy()))
             self._store(np.array([self.t]), self.y[None])  # the post-event state
         return out
 

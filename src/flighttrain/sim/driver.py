@@ -309,7 +309,8 @@ class _Integration:
         self.edges_done: set[float] = set()  #: gust edges whose velocity jump is applied
         self.interrupted = [False]  #: set by Ctrl-C (SIGINT) while integrating
         self.parts: list[dt.Part] = []  #: released parts integrated on their own
-        self.frozen = 0  #: their states, frozen in the train's system
+        #: (active links, timeline events fired) when `detach` last looked for parts
+        self.looked: tuple[bytes, int] | None = None
         self.solver = Solver(
             system(model.layout.size, self.bands), self.tol, self.run.counters,
             self.interrupted, self.progress,
@@ -380,8 +381,10 @@ class _Integration:
         """Released parts that nothing joins to the train any more leave its system
         (sim.detached): their nodes frozen at rest in it, each integrated on its own."""
         model, tabs = self.model, self.tabs
-        if not model.scenario.solver.detach_released:
+        seen = ((tabs.link_f[:, lay.L_ACTIVE] != 0.0).tobytes(), len(self.timeline.fired))
+        if not model.scenario.solver.detach_released or seen == self.looked:
             return
+        self.looked = seen
         keep = dt.coupled_nodes(model, self.timeline.pending_items())
         keep.update(int(n) for p in self.parts for n in p.nodes)
         found = dt.detachable(model, self.topo.main, tabs.link_f, self.topo.node_f, keep)
@@ -393,7 +396,6 @@ class _Integration:
             )  # fmt: skip
             part.origin = self.state()
             self.parts.append(part)
-            self.frozen += len(part.states)
             self.topo.node_f = self.topo.node_f.copy()
             self.topo.node_f[nodes, lay.N_FIXED] = 1.0
             off = model.layout.node_offset
@@ -404,7 +406,7 @@ class _Integration:
                     self.y[o + lay.PS_QUAT] = 1.0  # a unit quaternion, frozen
             self.run.detached.append((model.node_names[int(nodes[-1])], self.t, len(part.states)))
         if found:
-            counted = model.layout.chain_size - self.frozen
+            counted = model.layout.chain_size - sum(len(p.states) for p in self.parts)
             self.solver.set_tolerances(tolerances(model, counted=counted))
 
     def advance_parts(self, t0: float, y0: NDArray[np.float64], step: Advance) -> None:
