@@ -32,11 +32,14 @@ from flighttrain.model.build import build_model
 from flighttrain.scenario.load import load_scenario
 from flighttrain.sim.driver import integrate
 
-METHODS = ("bdf", "esdirk4", "esdirk5")
+METHODS = ("bdf", "esdirk4", "esdirk5", "radau5")
 #: the tolerance ladder per method, fixed before anything runs: BDF2's goes further down,
 #: which it needs to reach the errors ESDIRK reaches near factor 1; ESDIRK's stops at 0.1
-#: (at 0.01 a descent-fast run takes minutes)
-FACTORS = {"bdf": (100.0, 10.0, 1.0, 0.1, 0.01, 1e-3, 3e-4)}
+#: (at 0.01 a descent-fast run takes minutes); Radau's goes to 0.01, as cheap as BDF2's 0.1
+FACTORS = {
+    "bdf": (100.0, 10.0, 1.0, 0.1, 0.01, 1e-3, 3e-4),
+    "radau5": (100.0, 10.0, 1.0, 0.1, 0.01),
+}
 DEFAULT_FACTORS = (100.0, 10.0, 1.0, 0.1)
 REFERENCE = 1e-4  #: the reference's tolerances, as a factor of the preset's
 TETHER = {"descent-fast": "tether", "pointing-gust": "tether", "pointing-gust-paper": "tether"}

@@ -105,7 +105,7 @@ def check_ready(scenario: Scenario | str | Path | Mapping[str, Any]) -> Model:
     except ValueError as err:  # an input the model cannot take: name it as the schema does
         raise ScenarioError(str(err).strip().splitlines()[0]) from err
     _check_start(model)
-    if sc.solver.method != "bdf":
+    if sc.solver.method not in ("bdf", "radau5"):
         from flighttrain.sim import arkode
         from flighttrain.sim.sundials import SundialsError
 

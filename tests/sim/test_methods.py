@@ -1,10 +1,11 @@
-"""ARKODE's ESDIRK methods (solver.method) on flight trains, against mechanics.
+"""The methods beside BDF (solver.method: ARKODE's ESDIRKs, the compiled Radau IIA(5))
+on flight trains, against mechanics.
 
 The same outside numbers as tests/sim/test_validation.py asks of BDF: a pendulum's
 period against 2 pi sqrt(l / g) (1 + theta0^2 / 16), and the mechanical energy of an
 undamped swinging, bouncing line conserved to the integration's error, that error
 falling with rtol at the method's order (a non-conservative model error would not).
-Skipped where ARKODE's library is absent; CI installs it.
+The ESDIRKs are skipped where ARKODE's library is absent; CI installs it.
 """
 
 import math
@@ -17,8 +18,10 @@ import flighttrain
 from conftest import G0, hanging_train, lumped_node_masses, make_scenario, zero_crossings
 from flighttrain.sim import arkode
 
-pytestmark = pytest.mark.skipif(not arkode.available(), reason="no ARKODE library here")
-METHODS = ("esdirk4", "esdirk5")
+_needs_arkode = pytest.mark.skipif(not arkode.available(), reason="no ARKODE library here")
+METHODS = [pytest.param(m, marks=_needs_arkode) for m in ("esdirk4", "esdirk5")] + ["radau5"]
+#: the words of the `integrator` attribute that name each method
+NAMED = {"esdirk4": "ARKODE", "esdirk5": "ARKODE", "radau5": "Radau IIA"}
 
 
 def _with_method(scenario, method: str):  # type: ignore[no-untyped-def]
@@ -36,7 +39,7 @@ def test_pendulum_period(method: str) -> None:
     sc = make_scenario(train, tilt_deg=tilt, t_end=4.2 * period0, output_rate=50.0)
     ds = flighttrain.simulate(_with_method(sc, method))
     assert ds.attrs["status"] == "complete", ds.attrs["message"]
-    assert "ARKODE" in ds.attrs["integrator"]
+    assert NAMED[method] in ds.attrs["integrator"]
     pos = ds.node_position.values
     crossings = zero_crossings(ds.time.values, pos[:, 0, 0] - pos[0, -1, 0])
     period = 2 * np.mean(np.diff(crossings))

@@ -31,7 +31,9 @@ from flighttrain.sim.integrator import METHODS, Advance, Solver, System, Toleran
 #: ARKODE's methods run where its library is (CI installs it; docs/speed.md)
 needs_arkode = pytest.mark.skipif(not arkode.available(), reason="no ARKODE library here")
 #: every method, ARKODE's marked
-ALL_METHODS = [m if m == "bdf" else pytest.param(m, marks=needs_arkode) for m in METHODS]
+ALL_METHODS = [
+    m if m in ("bdf", "radau5") else pytest.param(m, marks=needs_arkode) for m in METHODS
+]
 
 # --- Robertson: k = (k1, k2, k3) = (0.04, 3e7, 1e4) is the caller's data -------------
 

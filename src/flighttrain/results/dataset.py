@@ -92,11 +92,12 @@ def integrator_settings(model: Model) -> str:
     """The integrator and the settings this run used, in words (the `integrator` attribute)."""
     s = model.scenario.solver
     step = f"max step {s.max_step:g} s" if s.max_step > 0.0 else "no max step"
-    method = (
-        f"SUNDIALS CVODE BDF, max order {s.max_order}"
-        if s.method == "bdf"
-        else f"SUNDIALS ARKODE {ARKODE_TABLES[s.method]}"
-    )
+    if s.method == "bdf":
+        method = f"SUNDIALS CVODE BDF, max order {s.max_order}"
+    elif s.method == "radau5":  # a released part's own system is BDF (sim/detached.py)
+        method = "Radau IIA order 5 (flighttrain's, after Hairer and Wanner's RADAU5)"
+    else:
+        method = f"SUNDIALS ARKODE {ARKODE_TABLES[s.method]}"
     return (
         f"{method}, band linear solver, analytic Jacobian; rtol {s.rtol:g}, "
         f"atol {s.atol_position:g} m (positions), "

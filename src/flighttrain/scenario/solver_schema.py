@@ -27,8 +27,9 @@ class Solver(Strict):
     #: (docs/speed.md)
     max_order: Annotated[int, Field(ge=1, le=5)] = 2
     #: "bdf": CVODE's BDF (orders 1-max_order); "esdirk4", "esdirk5": ARKODE's L-stable
-    #: ESDIRK methods of order 4 and 5 (they need SUNDIALS' ARKODE library; docs/speed.md)
-    method: Literal["bdf", "esdirk4", "esdirk5"] = "bdf"
+    #: ESDIRK methods of order 4 and 5 (they need SUNDIALS' ARKODE library); "radau5":
+    #: Radau IIA of order 5, compiled with the project (docs/speed.md)
+    method: Literal["bdf", "esdirk4", "esdirk5", "radau5"] = "bdf"
     #: a released part that nothing joins to the train any more is integrated as its own
     #: system (its own step size and Newton iteration); false: it stays in the train's
     #: coupled system, as one (docs/speed.md)

@@ -139,8 +139,12 @@ class Part:
             con_i=np.zeros((0, lay.CI_COLS), np.int64), con_f=np.zeros((0, lay.C_COLS)),
         )  # fmt: skip
         bands = tp.bandwidth(sub_off, link_i, n, False, top, -1)
+        # BDF whatever the train's method: a released parachute's riser node whips slack
+        # and taut below it, and there Radau's simplified Newton iteration took 30
+        # right-hand sides a step (descent-fast: 547,050 for 18,447 steps), BDF's 2-3
+        method = "bdf" if tol.method == "radau5" else tol.method
         own = Tolerances(tol.rtol, tol.atol[states], tol.max_step, tol.max_steps,
-                         tol.max_order, tol.method)  # fmt: skip
+                         tol.max_order, method)  # fmt: skip
         counters, stop = work
         t_grid, k = grid
         rows = np.full((len(t_grid), n), np.nan)

@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from flighttrain.sim import arkode as ark
 from flighttrain.sim import callback_api as api
 from flighttrain.sim import output_loop as loop
+from flighttrain.sim import radau
 from flighttrain.sim import sundials as sd
 
 _INT_P = ctypes.POINTER(ctypes.c_int)
@@ -65,7 +66,7 @@ class Tolerances:
     max_step: float = 0.0
     max_steps: int = 2_000_000
     max_order: int = 2  #: BDF order limit (solver.max_order)
-    #: "bdf" (CVODE) or an ARKODE ESDIRK of sim.arkode.TABLES (solver.method)
+    #: "bdf" (CVODE), an ARKODE ESDIRK of sim.arkode.TABLES, or "radau5" (sim.radau)
     method: str = "bdf"
 
 
@@ -83,7 +84,9 @@ class System:
 
 #: a method's name -> the prefix of its library's calls, and its step function
 _PREFIX = {"bdf": ("CVode", "CVode"), **{m: ("ARKStep", "ARKStepEvolve") for m in ark.TABLES}}
-METHODS = tuple(_PREFIX)
+#: the compiled Radau IIA(5) of sim.radau: SUNDIALS' vectors and band matrix, its own steps
+RADAU = "radau5"
+METHODS = (*_PREFIX, RADAU)
 
 
 class Solver:
@@ -119,11 +122,12 @@ class Solver:
         ml, mu = system.bandwidth
         if ml < 0 or mu < 0:
             raise ValueError(f"bandwidth {system.bandwidth}: must be >= 0")
-        if tol.method not in _PREFIX:
+        if tol.method not in METHODS:
             raise ValueError(f"method {tol.method!r}: one of {', '.join(METHODS)}")
-        self.lib = lib = sd.library() if tol.method == "bdf" else ark.library()
+        self._radau = tol.method == RADAU
+        self.lib = lib = sd.library() if tol.method in ("bdf", RADAU) else ark.library()
         self._cvode = tol.method == "bdf"
-        self._pre, step = _PREFIX[tol.method]
+        self._pre, step = _PREFIX.get(tol.method, _PREFIX["bdf"])
         self.system = system
         self.counters = self._counters = counters if counters is not None else Counters()
         self._stop = interrupted if interrupted is not None else [False]
@@ -148,11 +152,33 @@ class Solver:
         self.y_np = sd.vector_array(lib, h.y, n)
         sd.vector_array(lib, h.atol, n)[:] = tol.atol
         h.a = _made(lib.SUNBandMatrix(n, mu, ml, h.ctx), "SUNBandMatrix")
+        #: what the callbacks read through `user` (sim/callback_api.py)
+        self.header = api.header_words(lib, n, h.a, ml, mu)
+        if self._radau:
+            self._work = self._radau_work(0)
+            return
         h.ls = _made(lib.SUNLinSol_Band(h.y, h.a, h.ctx), "SUNLinSol_Band")
         if self._cvode:  # ARKStepCreate needs t0: the first segment's `_start`
             h.mem.value = _made(lib.CVodeCreate(sd.CV_BDF, h.ctx), "CVodeCreate")
-        #: what the callbacks read through `user` (sim/callback_api.py)
-        self.header = api.header_words(lib, n, h.a, ml, mu)
+
+    def _radau_work(self, n_roots: int) -> radau.Work:
+        """sim.radau's state for this system, with room for n_roots root functions: the
+        callbacks' y and ydot, three scratch vectors and the Jacobian are SUNDIALS' own
+        objects, made once."""
+        lib, h, n, system = self.lib, self._handles, self.system.size, self.system
+        if not h.extra:
+            h.extra = [_made(lib.N_VNew_Serial(n, h.ctx), "N_VNew_Serial") for _ in range(5)]
+        ldim = int(self.header[api.H_LDIM])
+        data = lib.SUNBandMatrix_Data(h.a)
+        jac = np.ctypeslib.as_array((ctypes.c_double * (n * ldim)).from_address(data))
+        ml, mu = system.bandwidth
+        smu = int(self.header[api.H_SMU])
+        wk = radau.work(n, ml, mu, jac.reshape(n, ldim), smu, n_roots, system.jacobian is not None)
+        arg, out, *tmp = h.extra
+        assert h.a is not None  # made in __init__
+        wk.fns[:] = [system.rhs, system.jacobian or 0, system.roots or 0,
+                     self.header.ctypes.data, arg, out, h.a, *tmp]  # fmt: skip
+        return wk._replace(arg=sd.vector_array(lib, arg, n), out=sd.vector_array(lib, out, n))
 
     def _call(self, name: str, *args: object, linear: bool = False) -> None:
         """The method's call `name` (CVode<name> or ARKStep<name>), its flag checked."""
@@ -198,7 +224,7 @@ class Solver:
         self._tol, atol = tol, self._handles.atol
         assert atol is not None  # made in __init__
         sd.vector_array(self.lib, atol, self.system.size)[:] = tol.atol
-        if self._started:
+        if self._started and not self._radau:
             self._call("SVtolerances", tol.rtol, atol)
 
     def __enter__(self) -> "Solver":
@@ -236,6 +262,8 @@ class Solver:
         self.header[api.H_DATA] = data
         self.header[api.H_NROOTS] = len(dirs)
         self.y_np[:] = y0
+        if self._radau:
+            return self._run_radau(t0, y0, times, t_stop, dirs)
         if not self._started:
             self._start(t0)
         elif self._cvode:
@@ -252,6 +280,74 @@ class Solver:
             return self._advance(np.append(inside, t_stop), t0, len(dirs))
         finally:
             self._count()
+
+    def _run_radau(
+        self,
+        t0: float,
+        y0: NDArray[np.float64],
+        times: NDArray[np.float64],
+        t_stop: float,
+        dirs: NDArray[np.intc],
+    ) -> Advance:
+        """`run` by sim.radau: the segment's settings into its work record, a restart
+        (`radau.start`), then the output loop."""
+        if len(dirs) > len(self._work.dirs):
+            self._work = self._radau_work(len(dirs))
+        wk, tol = self._work, self._tol
+        wk.y[:] = y0
+        wk.s[radau.S_RTOL], wk.atol[:] = radau.internal_tolerances(tol.rtol, tol.atol)
+        wk.s[radau.S_MAX_STEP] = tol.max_step
+        wk.iv[radau.I_N_ROOTS] = len(dirs)
+        wk.dirs[: len(dirs)] = dirs
+        wk.iv[[radau.I_STEPS, radau.I_NFEV, radau.I_NJEV]] = 0
+        self._counters.segments += 1
+        try:
+            flag = radau.start(wk, t0, t_stop)
+            if flag < 0:
+                return Advance(np.array([t0]), y0[None, :].copy(), False, sd.MESSAGES[flag])
+            inside = times[(times > t0) & (times < t_stop)]
+            return self._advance(np.append(inside, t_stop), t0, len(dirs))
+        finally:
+            c, iv = self._counters, wk.iv
+            c.steps += int(iv[radau.I_STEPS])
+            c.rhs_evaluations += int(iv[radau.I_NFEV])
+            c.jacobian_evaluations += int(iv[radau.I_NJEV])
+
+    def _chunk(
+        self,
+        outputs: NDArray[np.float64],
+        i: int,
+        t_out: NDArray[np.float64],
+        y_out: NDArray[np.float64],
+        k: int,
+        limit: int,
+    ) -> tuple[int, int, int, int]:
+        """At most `limit` steps of the method's output loop: (i, k, flag, steps); then
+        self._tret[0] and self.y_np are where the method is."""
+        t_stop = float(outputs[-1])
+        if self._radau:
+            wk = self._work
+            out = radau.advance(wk, outputs, i, t_out, y_out, k, limit, t_stop)
+            self._tret[0] = wk.s[radau.S_T]
+            self.y_np[:] = wk.y
+            return out
+        mem, y = self._handles.mem.value, self._handles.y
+        assert mem is not None and y is not None  # made in __init__, freed only by close
+        return loop.advance_outputs(
+            self._fns, mem, y, self.y_np, self._tret, self._count_buf, outputs, i, t_out,
+            y_out, k, limit, t_stop,
+        )  # fmt: skip
+
+    def _root_hits(self, n_ev: int) -> tuple[int, ...]:
+        """The roots found at the time the method stopped at."""
+        if self._radau:
+            found: NDArray[np.int64] = self._work.hits[:n_ev]
+        else:
+            found = np.zeros(n_ev, dtype=np.intc)
+            getattr(self.lib, self._pre + "GetRootInfo")(
+                self._handles.mem, found.ctypes.data_as(_INT_P)
+            )
+        return tuple(int(e) for e in np.flatnonzero(found))
 
     def _steps(self) -> int:
         n = ctypes.c_long()
@@ -274,8 +370,6 @@ class Solver:
     def _advance(self, outputs: NDArray[np.float64], t0: float, n_ev: int) -> Advance:
         """The output loop (`output_loop.advance_outputs`, compiled) in calls of at most
         CHUNK steps; between two, the step budget, the progress report and Ctrl-C."""
-        mem, y = self._handles.mem.value, self._handles.y
-        assert mem is not None and y is not None  # made in __init__, freed only by close
         t_out = np.empty(len(outputs) + 1)
         y_out = np.empty((len(outputs) + 1, len(self.y_np)))
         tret = self._tret
@@ -286,12 +380,9 @@ class Solver:
         steps = self._counters.steps
         reported = steps // every
         i = k = 0
-        t_stop = float(outputs[-1])
         while i < len(outputs):
-            i, k, flag, taken = loop.advance_outputs(
-                self._fns, mem, y, self.y_np, tret, self._count_buf, outputs, i, t_out, y_out,
-                k, max(0, min(self.CHUNK, budget - steps)), t_stop,
-            )  # fmt: skip
+            limit = max(0, min(self.CHUNK, budget - steps))
+            i, k, flag, taken = self._chunk(outputs, i, t_out, y_out, k, limit)
             steps += taken
             if self._progress is not None and steps // every > reported:
                 reported = steps // every
@@ -312,9 +403,7 @@ class Solver:
                 ok, message = False, sd.MESSAGES.get(flag, f"CVODE flag {flag}")
                 break
             if flag == sd.CV_ROOT_RETURN:
-                found = np.zeros(n_ev, dtype=np.intc)
-                getattr(self.lib, self._pre + "GetRootInfo")(mem, found.ctypes.data_as(_INT_P))
-                hits = tuple(int(e) for e in np.flatnonzero(found))
+                hits = self._root_hits(n_ev)
                 break
             if flag == sd.CV_TSTOP_RETURN or i == len(outputs):
                 break
@@ -332,6 +421,7 @@ class _Handles:
         self.atol: int | None = None
         self.a: int | None = None
         self.ls: int | None = None
+        self.extra: list[int] = []  #: sim.radau's vectors (the callbacks' y, ydot, scratch)
 
 
 def _free(lib: sd.Library, h: _Handles) -> None:
@@ -341,7 +431,7 @@ def _free(lib: sd.Library, h: _Handles) -> None:
         lib.SUNLinSolFree(h.ls)
     if h.a:
         lib.SUNMatDestroy(h.a)
-    for v in (h.y, h.atol):
+    for v in (h.y, h.atol, *h.extra):
         if v:
             lib.N_VDestroy(v)
     if h.ctx.value:

@@ -192,3 +192,39 @@ def _call_p_l_typing(typingctx: Any, fn: Any, mem: Any, value: Any) -> Any:
 
 
 call_p_l: Any = intrinsic(_call_p_l_typing)
+
+
+def _call_d_ppp_typing(typingctx: Any, fn: Any, t: Any, a: Any, b: Any, c: Any) -> Any:
+    """int f(double t, void *a, void *b, void *c) called at the address `fn` (a system's
+    right-hand side or root function, sim/callback_api.py); pointers as int64 addresses."""
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        f, tt, *ptrs = args
+        fnty = ir.FunctionType(ir.IntType(32), [ir.DoubleType(), _I8P, _I8P, _I8P])
+        call = builder.inttoptr(f, fnty.as_pointer())
+        return builder.call(call, [tt, *(builder.inttoptr(p, _I8P) for p in ptrs)])
+
+    i8 = types.int64
+    return types.int32(i8, types.float64, i8, i8, i8), codegen
+
+
+call_d_ppp: Any = intrinsic(_call_d_ppp_typing)
+
+
+def _call_d_p7_typing(
+    typingctx: Any, fn: Any, t: Any, a: Any, b: Any, c: Any, d: Any, e: Any, f: Any, g: Any
+) -> Any:
+    """int f(double t, void *a, ..., void *g) (seven pointers) called at the address `fn`
+    (a system's band Jacobian, sim/callback_api.py); pointers as int64 addresses."""
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        fp, tt, *ptrs = args
+        fnty = ir.FunctionType(ir.IntType(32), [ir.DoubleType(), *([_I8P] * 7)])
+        call = builder.inttoptr(fp, fnty.as_pointer())
+        return builder.call(call, [tt, *(builder.inttoptr(p, _I8P) for p in ptrs)])
+
+    i8 = types.int64
+    return types.int32(i8, types.float64, i8, i8, i8, i8, i8, i8, i8), codegen
+
+
+call_d_p7: Any = intrinsic(_call_d_p7_typing)
