@@ -299,7 +299,7 @@ class Solver:
         wk.s[radau.S_MAX_STEP] = tol.max_step
         wk.iv[radau.I_N_ROOTS] = len(dirs)
         wk.dirs[: len(dirs)] = dirs
-        wk.iv[[radau.I_STEPS, radau.I_NFEV, radau.I_NJEV]] = 0
+        wk.iv[[radau.I_STEPS, radau.I_NFEV, radau.I_NJEV, radau.I_NLU]] = 0
         self._counters.segments += 1
         try:
             flag = radau.start(wk, t0, t_stop)
@@ -328,8 +328,10 @@ class Solver:
         if self._radau:
             wk = self._work
             out = radau.advance(wk, outputs, i, t_out, y_out, k, limit, t_stop)
-            self._tret[0] = wk.s[radau.S_T]
-            self.y_np[:] = wk.y
+            if out[2] == sd.CV_ROOT_RETURN:  # where it stopped is the root, as CVODE's
+                self._tret[0], self.y_np[:] = t_out[out[1] - 1], y_out[out[1] - 1]
+            else:
+                self._tret[0], self.y_np[:] = wk.s[radau.S_T], wk.y
             return out
         mem, y = self._handles.mem.value, self._handles.y
         assert mem is not None and y is not None  # made in __init__, freed only by close

@@ -69,15 +69,16 @@ EPS = float(np.finfo(float).eps)
 
 # flags, as CVODE's (sim.sundials)
 NORMAL, TSTOP_RETURN, ROOT_RETURN, TOO_MUCH_WORK = 0, 1, 2, -1
-ERR_FAILURE, CONV_FAILURE, RHS_FAILURE, ROOT_FAILURE = -3, -4, -8, -12
+ERR_FAILURE, CONV_FAILURE, SETUP_FAILURE, RHS_FAILURE, ROOT_FAILURE = -3, -4, -6, -8, -12
+OK, RECOVERABLE = 0, 1  #: a callback's outcome besides a failure flag
 
 # the C addresses of `Work.fns`
 A_RHS, A_JAC, A_ROOTS, A_USER, A_ARG, A_OUT, A_JMAT, A_TMP1, A_TMP2, A_TMP3 = range(10)
 N_ADDRESSES = 10
 # the floats of `Work.s`
 (S_T, S_H, S_H_OLD, S_ERR_OLD, S_T_OLD, S_HD, S_RTOL, S_MAX_STEP, S_NEWTON_TOL, S_THET,
- S_QUOT1, S_QUOT2) = range(12)  # fmt: skip
-N_FLOATS = 12
+ S_QUOT1, S_QUOT2, S_H_LU) = range(13)  # fmt: skip
+N_FLOATS = 13
 #: RADAU5's WORK(3): the Newton contraction rate above which the Jacobian is recomputed
 THET = 1e-3
 #: RADAU5's WORK(5), WORK(6): a new step size h_new / h within [QUOT1, QUOT2] is not taken,
@@ -163,13 +164,17 @@ def _rms(x: F1) -> float:
 
 
 @jit
-def _f(wk: Work, t: float, v: F1, out: F1) -> bool:
-    """out = f(t, v) by the system's callback; False if it failed."""
+def _f(wk: Work, t: float, v: F1, out: F1) -> int:
+    """out = f(t, v) by the system's callback: OK; RECOVERABLE if it returned a positive
+    flag or a value that is not finite (a smaller step may do); RHS_FAILURE if it returned
+    a negative one (CVODE's convention, sim/callback_api.py)."""
     wk.arg[:] = v
     flag = call_d_ppp(wk.fns[A_RHS], t, wk.fns[A_ARG], wk.fns[A_OUT], wk.fns[A_USER])
     wk.iv[I_NFEV] += 1
     out[:] = wk.out
-    return bool(flag == 0 and np.all(np.isfinite(out)))
+    if flag < 0:
+        return RHS_FAILURE
+    return OK if flag == 0 and np.all(np.isfinite(out)) else RECOVERABLE
 
 
 @jit
@@ -202,7 +207,7 @@ def _jacobian(wk: Work, t: float) -> bool:
         wk.tmp[:] = wk.y
         for j in range(g, n, width):
             wk.tmp[j] += rel * max(abs(wk.y[j]), wk.atol[j] / wk.s[S_RTOL])
-        if not _f(wk, t, wk.tmp, wk.err):
+        if _f(wk, t, wk.tmp, wk.err) != OK:
             return False
         for j in range(g, n, width):
             inc = wk.tmp[j] - wk.y[j]
@@ -227,6 +232,7 @@ def _factor(wk: Work, h: float) -> bool:
         wk.m_re[j, smu] += MU_REAL / h
         wk.m_cx[j, smu] += MU_COMPLEX / h
     wk.iv[I_NLU] += 1
+    wk.s[S_H_LU] = h
     ok = band_lu.factor(wk.m_re, ml, smu, wk.piv_re) == 0
     return ok and band_lu.factor(wk.m_cx, ml, smu, wk.piv_cx) == 0
 
@@ -241,15 +247,16 @@ def _dense(wk: Work, t: float, out: F1) -> None:
 @jit
 def _increment(wk: Work, t: float, h: float) -> float:
     """One simplified Newton increment of the transformed stages into wk.dw, from the
-    stages wk.z and their transform wk.w: its scaled RMS norm, or -1 if the right-hand
-    side failed (Hairer and Wanner, sec. IV.8, eqs. 8.20-8.21)."""
+    stages wk.z and their transform wk.w: its scaled RMS norm; -1 if the right-hand side
+    failed recoverably, -2 if not (Hairer and Wanner, sec. IV.8, eqs. 8.20-8.21)."""
     n = len(wk.y)
     ml, smu = wk.iv[I_ML], wk.iv[I_ML] + wk.iv[I_MU]
     m_re, m_cx = MU_REAL / h, MU_COMPLEX / h
     for s in range(3):
         wk.tmp[:] = wk.y + wk.z[s]
-        if not _f(wk, t + C[s] * h, wk.tmp, wk.fz[s]):
-            return -1.0
+        status = _f(wk, t + C[s] * h, wk.tmp, wk.fz[s])
+        if status != OK:
+            return -1.0 if status == RECOVERABLE else -2.0
     for j in range(n):
         f0, f1, f2 = wk.fz[0, j], wk.fz[1, j], wk.fz[2, j]
         wk.err[j] = TI[0, 0] * f0 + TI[0, 1] * f1 + TI[0, 2] * f2 - m_re * wk.w[0, j]
@@ -274,26 +281,27 @@ def _transform(a: F2, x: F2, out: F2) -> None:
 
 
 @jit
-def _newton(wk: Work, t: float, h: float, tol: float) -> tuple[bool, int, float]:
+def _newton(wk: Work, t: float, h: float, tol: float) -> tuple[int, int, float]:
     """The simplified Newton iteration on the collocation system, from the stages in
-    wk.z: (converged, iterations, contraction rate; -1 if not measured), stopped as soon
-    as the rate predicts it will not converge in NEWTON_MAXITER (RADAU5's test)."""
+    wk.z: (1 converged, 0 not, or RHS_FAILURE; iterations; contraction rate, -1 if not
+    measured), stopped as soon as the rate predicts it will not converge in
+    NEWTON_MAXITER (RADAU5's test)."""
     _transform(TI, wk.z, wk.w)
     old, rate = -1.0, -1.0
     for k in range(NEWTON_MAXITER):
         norm = _increment(wk, t, h)
         if norm < 0.0:
-            return False, k + 1, rate
+            return (0 if norm == -1.0 else RHS_FAILURE), k + 1, rate
         if old >= 0.0:
             rate = norm / old if old > 0.0 else 0.0
         if rate >= 0.0 and (rate >= 1.0 or rate ** (NEWTON_MAXITER - k) / (1 - rate) * norm > tol):
-            return False, k + 1, rate
+            return 0, k + 1, rate
         wk.w[:, :] = wk.w + wk.dw
         _transform(T, wk.w, wk.z)
         if norm == 0.0 or (rate >= 0.0 and rate / (1 - rate) * norm < tol):
-            return True, k + 1, rate
+            return 1, k + 1, rate
         old = norm
-    return False, NEWTON_MAXITER, rate
+    return 0, NEWTON_MAXITER, rate
 
 
 @jit
@@ -312,10 +320,10 @@ def start(wk: Work, t0: float, t_end: float) -> int:
     s, iv = wk.s, wk.iv
     s[S_T] = t0
     rtol = s[S_RTOL]
-    if not _f(wk, t0, wk.y, wk.f):
+    if _f(wk, t0, wk.y, wk.f) != OK:
         return RHS_FAILURE
     if not _jacobian(wk, t0):
-        return RHS_FAILURE
+        return SETUP_FAILURE
     iv[I_CURRENT_JAC], iv[I_LU_OK], iv[I_HAVE_SOL] = 1, 0, 0
     s[S_H_OLD], s[S_ERR_OLD] = -1.0, -1.0
     s[S_NEWTON_TOL] = max(10 * EPS / rtol, min(0.03, rtol**0.5))
@@ -326,7 +334,7 @@ def start(wk: Work, t0: float, t_end: float) -> int:
     h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
     h0 = min(h0, span)
     wk.tmp[:] = wk.y + h0 * wk.f
-    if not _f(wk, t0 + h0, wk.tmp, wk.err):
+    if _f(wk, t0 + h0, wk.tmp, wk.err) != OK:
         return RHS_FAILURE
     d2 = _rms((wk.err - wk.f) / wk.scale) / h0
     h1 = max(1e-6, h0 * 1e-3) if d1 <= 1e-15 and d2 <= 1e-15 else (0.01 / max(d1, d2)) ** 0.25
@@ -353,20 +361,21 @@ def _predictor(wk: Work, t: float, h: float) -> None:
 @jit
 def _stages(wk: Work, t: float, h: float) -> tuple[int, int, float]:
     """The collocation system solved for a step h: (1 converged, 0 not, or a failure
-    flag; iterations; rate). A Newton failure with an old Jacobian recomputes it once."""
+    flag; iterations; rate). A Newton failure with an old Jacobian recomputes it once.
+    Matrices factored for another h (a step cut to t_stop) are factored again."""
     iv = wk.iv
     _predictor(wk, t, h)
     wk.scale[:] = wk.atol + np.abs(wk.y) * wk.s[S_RTOL]
     while True:
-        if not iv[I_LU_OK]:
+        if not iv[I_LU_OK] or h != wk.s[S_H_LU]:
             if not _factor(wk, h):
                 return 0, 0, -1.0
             iv[I_LU_OK] = 1
         converged, n_iter, rate = _newton(wk, t, h, wk.s[S_NEWTON_TOL])
-        if converged or iv[I_CURRENT_JAC]:
-            return int(converged), n_iter, rate
+        if converged != 0 or iv[I_CURRENT_JAC]:
+            return converged, n_iter, rate
         if not _jacobian(wk, t):
-            return RHS_FAILURE, n_iter, rate
+            return SETUP_FAILURE, n_iter, rate
         iv[I_CURRENT_JAC], iv[I_LU_OK] = 1, 0
         _predictor(wk, t, h)
 
@@ -374,8 +383,8 @@ def _stages(wk: Work, t: float, h: float) -> tuple[int, int, float]:
 @jit
 def _error(wk: Work, t: float, h: float, rejected: bool) -> float:
     """The embedded third-order error estimate of the step in wk.z, scaled RMS norm
-    (RADAU5's ESTRAD; after a rejection, refined by one more solve), or -1 if the
-    right-hand side failed."""
+    (RADAU5's ESTRAD: after a rejection or on a segment's first step, refined by one more
+    solve); inf if that right-hand side failed recoverably, -1 if not."""
     ml, smu = wk.iv[I_ML], wk.iv[I_ML] + wk.iv[I_MU]
     rtol = wk.s[S_RTOL]
     for j in range(len(wk.y)):
@@ -384,10 +393,11 @@ def _error(wk: Work, t: float, h: float, rejected: bool) -> float:
     band_lu.solve(wk.m_re, ml, smu, wk.piv_re, wk.err)
     wk.scale[:] = wk.atol + np.maximum(np.abs(wk.y), np.abs(wk.y_new)) * rtol
     error = _rms(wk.err / wk.scale)
-    if rejected and error > 1.0:
+    if (rejected or not wk.iv[I_HAVE_SOL]) and error > 1.0:
         wk.tmp[:] = wk.y + wk.err
-        if not _f(wk, t, wk.tmp, wk.err):
-            return -1.0
+        status = _f(wk, t, wk.tmp, wk.err)
+        if status != OK:
+            return np.inf if status == RECOVERABLE else -1.0
         wk.err[:] = wk.err + wk.fz[0]
         band_lu.solve(wk.m_re, ml, smu, wk.piv_re, wk.err)
         error = _rms(wk.err / wk.scale)
@@ -399,19 +409,22 @@ def _accept(wk: Work, t: float, t_new: float, error: float, factor: float, jac: 
     """Take the step to t_new: the new state, f there, the Jacobian if the iteration was
     slow, the dense output, the next step size h * factor."""
     s, iv = wk.s, wk.iv
+    if _f(wk, t_new, wk.y_new, wk.fz[1]) != OK:  # the state stays at t
+        return RHS_FAILURE
     wk.y_old[:] = wk.y
     wk.y[:] = wk.y_new
-    if not _f(wk, t_new, wk.y, wk.f):
-        return RHS_FAILURE
-    if jac and not _jacobian(wk, t_new):
-        return RHS_FAILURE
-    iv[I_CURRENT_JAC] = int(jac)
+    wk.f[:] = wk.fz[1]
     h = t_new - t
-    s[S_H_OLD], s[S_ERR_OLD], s[S_H] = h, error, h * factor
+    # RADAU5 keeps at least 1e-2 as the last error: 0 (a state at rest) would stop the
+    # predictor's step at 0
+    s[S_H_OLD], s[S_ERR_OLD], s[S_H] = h, max(1e-2, error), h * factor
     s[S_T_OLD], s[S_HD], s[S_T] = t, h, t_new
     _transform(PT, wk.z, wk.q)  # Q = Z^T P, by rows
     iv[I_HAVE_SOL] = 1
     iv[I_STEPS] += 1
+    if jac and not _jacobian(wk, t_new):
+        return SETUP_FAILURE
+    iv[I_CURRENT_JAC] = int(jac)
     return NORMAL
 
 
@@ -427,16 +440,17 @@ def step(wk: Work, t_stop: float) -> int:
         h_abs, h_old, err_old = s[S_MAX_STEP], -1.0, -1.0
     elif h_abs < min_step:
         h_abs, h_old, err_old = min_step, -1.0, -1.0
-    rejected = False
+    rejected = newton_failed = False
     while True:
         if h_abs < min_step:
-            return ERR_FAILURE
+            return CONV_FAILURE if newton_failed else ERR_FAILURE
         t_new = min(t + h_abs, t_stop)
         h = h_abs = t_new - t
         ok, n_iter, rate = _stages(wk, t, h)
         if ok < 0:
             return ok
-        if ok == 0:
+        newton_failed = ok == 0
+        if newton_failed:
             h_abs *= 0.5
             iv[I_LU_OK] = 0
             continue
@@ -452,6 +466,8 @@ def step(wk: Work, t_stop: float) -> int:
         rejected = True
     jac = n_iter > 2 and rate > s[S_THET]
     factor = min(MAX_FACTOR, safety * _predict(h_abs, h_old, error, err_old))
+    if rejected:  # RADAU5: no growth right after a rejection
+        factor = min(factor, 1.0)
     if not jac and s[S_QUOT1] <= factor <= s[S_QUOT2]:
         factor = 1.0
     else:
@@ -466,6 +482,15 @@ def _crossed(g0: float, g1: float, direction: int) -> bool:
     if g0 == 0.0 or not (g0 * g1 < 0.0 or g1 == 0.0):
         return False
     return direction == 0 or (g1 - g0) * direction > 0.0
+
+
+@jit
+def _strict(g_lo: F1, g_hi: F1, dirs: NDArray[np.int64]) -> bool:
+    """Some root function changes sign strictly (not only to zero) in its direction."""
+    for r in range(len(g_lo)):
+        if g_lo[r] * g_hi[r] < 0.0 and _crossed(g_lo[r], g_hi[r], dirs[r]):
+            return True
+    return False
 
 
 @jit
@@ -496,7 +521,8 @@ def _locate(wk: Work, n_roots: int) -> tuple[int, float]:
     if pick < 0:
         return 0, t_hi
     alpha, side, side_before = 1.0, 0, -1
-    while abs(t_hi - t_lo) > ttol:
+    # a root function exactly zero at the step's end and no sign change: the root is there
+    while abs(t_hi - t_lo) > ttol and _strict(g_lo, g_hi, dirs):
         if side_before == side:  # the same side twice: weight the retained end
             alpha = alpha * 2.0 if side == 2 else alpha * 0.5
         else:
@@ -513,7 +539,7 @@ def _locate(wk: Work, n_roots: int) -> tuple[int, float]:
             return ROOT_FAILURE, t_hi
         side_before = side
         low = _widest(g_lo, g_mid, dirs)
-        if low >= 0:  # the sign changes in (t_lo, t_mid]
+        if low >= 0:  # the sign changes in (t_lo, t_mid], or is zero at t_mid
             t_hi, pick, side = t_mid, low, 1
             g_hi[:] = g_mid
         else:
@@ -563,11 +589,12 @@ def advance(
             return i, k + 1, flag, taken
         taken += 1
         if n_roots:
-            if not _g(wk, s[S_T], wk.y, wk.g_new[:n_roots]):
-                return i, k, ROOT_FAILURE, taken
-            found, t_root = _locate(wk, n_roots)
-            if found < 0:
-                return i, k, ROOT_FAILURE, taken
+            found, t_root = ROOT_FAILURE, s[S_T]
+            if _g(wk, s[S_T], wk.y, wk.g_new[:n_roots]):
+                found, t_root = _locate(wk, n_roots)
+            if found < 0:  # the last state whose root values are known
+                t_out[k], y_out[k, :] = s[S_T_OLD], wk.y_old
+                return i, k + 1, ROOT_FAILURE, taken
             if found:
                 while i < len(outputs) and outputs[i] < t_root:
                     t_out[k] = outputs[i]
