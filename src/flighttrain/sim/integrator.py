@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from flighttrain.sim import arkode as ark
 from flighttrain.sim import callback_api as api
 from flighttrain.sim import output_loop as loop
-from flighttrain.sim import radau
+from flighttrain.sim import radau, radau_roots
 from flighttrain.sim import sundials as sd
 
 _INT_P = ctypes.POINTER(ctypes.c_int)
@@ -327,7 +327,7 @@ class Solver:
         t_stop = float(outputs[-1])
         if self._radau:
             wk = self._work
-            out = radau.advance(wk, outputs, i, t_out, y_out, k, limit, t_stop)
+            out = radau_roots.advance(wk, outputs, i, t_out, y_out, k, limit, t_stop)
             if out[2] == sd.CV_ROOT_RETURN:  # where it stopped is the root, as CVODE's
                 self._tret[0], self.y_np[:] = t_out[out[1] - 1], y_out[out[1] - 1]
             else:
