@@ -35,7 +35,7 @@ from flighttrain.sim.driver import integrate
 METHODS = ("bdf", "esdirk4", "esdirk5", "radau5")
 #: the tolerance ladder per method, fixed before anything runs: BDF2's goes further down,
 #: which it needs to reach the errors ESDIRK reaches near factor 1; ESDIRK's stops at 0.1
-#: (at 0.01 a descent-fast run takes minutes); Radau's goes to 0.01, as cheap as BDF2's 0.1
+#: (at 0.01 a descent-fast run takes minutes); Radau's goes to 0.01 (about 3 s there)
 FACTORS = {
     "bdf": (100.0, 10.0, 1.0, 0.1, 0.01, 1e-3, 3e-4),
     "radau5": (100.0, 10.0, 1.0, 0.1, 0.01),

@@ -215,12 +215,12 @@ def test_a_run_that_must_compile_the_core_says_so(
 ) -> None:
     from flighttrain import cli, warmup
 
-    monkeypatch.setattr(warmup, "core_is_compiled", lambda: False)
+    monkeypatch.setattr(warmup, "core_is_compiled", lambda method="bdf": False)
     progress = cli._Progress(1.0, enabled=False)  # not a terminal: one plain line
     progress(0.5)
     progress.close()
     err = capsys.readouterr().err
     assert err == f"flighttrain: {warmup.compile_message()}...\n"
-    monkeypatch.setattr(warmup, "core_is_compiled", lambda: True)
+    monkeypatch.setattr(warmup, "core_is_compiled", lambda method="bdf": True)
     cli._Progress(1.0, enabled=False).close()
     assert capsys.readouterr().err == ""

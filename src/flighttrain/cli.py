@@ -55,7 +55,9 @@ class _Progress:
     """What a run shows on a terminal: a spinner while the numeric core compiles (first
     run after an install), then a progress bar once the run has taken `delay` s."""
 
-    def __init__(self, t_end: float, enabled: bool, delay: float = 2.0) -> None:
+    def __init__(
+        self, t_end: float, enabled: bool, delay: float = 2.0, method: str = "bdf"
+    ) -> None:
         from flighttrain.warmup import compile_message, core_is_compiled
 
         self.t_end = t_end
@@ -65,18 +67,18 @@ class _Progress:
         self.bar: Progress | None = None
         self.task: TaskID | None = None
         self.spinner: Progress | None = None
-        if not core_is_compiled():
+        if not core_is_compiled(method):
             if enabled:
                 self.spinner = Progress(
                     SpinnerColumn(),
-                    TextColumn(compile_message()),
+                    TextColumn(compile_message(method)),
                     TimeElapsedColumn(),
                     transient=True,
                 )
                 self.spinner.add_task("compile", total=None)
                 self.spinner.start()
             else:
-                print(f"flighttrain: {compile_message()}...", file=sys.stderr, flush=True)
+                print(f"flighttrain: {compile_message(method)}...", file=sys.stderr, flush=True)
 
     def __call__(self, t: float) -> None:
         if self.spinner is not None:
@@ -117,7 +119,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     out = check_output_dir(Path(args.output or f"out/{scenario.name}"), args.overwrite)
     if args.snapshot_times is not None:
         check_times("--snapshot-times", args.snapshot_times, scenario.solver.t_end)
-    progress = _Progress(scenario.solver.t_end, enabled=not args.quiet and sys.stderr.isatty())
+    progress = _Progress(
+        scenario.solver.t_end,
+        enabled=not args.quiet and sys.stderr.isatty(),
+        method=scenario.solver.method,
+    )
 
     def figures(ds: xr.Dataset, out: Path) -> None:
         from flighttrain.plots.run import run_figures

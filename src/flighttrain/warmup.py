@@ -39,15 +39,25 @@ def cache_dir() -> Path:
     return Path(str(numba.config.CACHE_DIR))  # type: ignore[attr-defined]
 
 
-def core_is_compiled() -> bool:
+#: what compiling the Radau method (solver.method "radau5", sim/radau.py) takes [s]; the
+#: warm-up leaves it to the first run that asks for it
+TYPICAL_RADAU_COMPILE_S = 35
+
+
+def core_is_compiled(method: str = "bdf") -> bool:
     """True if the cache holds compiled code for this source (some run or a warm-up
-    has compiled it); a run then starts without the compile."""
+    has compiled it), and for `method` "radau5" the Radau method's too; a run then
+    starts without the compile."""
     d = cache_dir()
-    return d.is_dir() and any(d.rglob("*.nbi"))
+    if not (d.is_dir() and any(d.rglob("*.nbi"))):
+        return False
+    return method != "radau5" or any(d.rglob("radau.*.nbi"))
 
 
-def compile_message() -> str:
-    """What a run prints when it is about to compile the core."""
+def compile_message(method: str = "bdf") -> str:
+    """What a run prints when it is about to compile the core (or the Radau method)."""
+    if method == "radau5" and core_is_compiled():
+        return f"compiling the Radau method (once per install, about {TYPICAL_RADAU_COMPILE_S} s)"
     return (
         f"compiling the numeric core (once per install, about {TYPICAL_COMPILE_S} s; "
         "`flighttrain warmup` does it ahead)"

@@ -4,7 +4,7 @@ results/summary.py, results/resolution.py): the geometry is set, not simulated."
 import numpy as np
 import pytest
 
-from flighttrain.results.resolution import pointing_floor_arcsec
+from flighttrain.results.resolution import held_tolerances, pointing_floor_arcsec
 from flighttrain.results.summary import format_summary, summarize
 from flighttrain.results.swing import suspensions
 from synthetic_results import dataset, with_pointing
@@ -107,6 +107,16 @@ def test_resolution_floor_by_hand() -> None:
     assert pointing_floor_arcsec(1e-8, 1e-9, 0.1745) == pytest.approx(
         2.4745e-8 * 206264.80625, rel=1e-9
     )
+
+
+def test_the_radau_method_holds_radau5s_transformed_tolerances() -> None:
+    # RADAU5 (Hairer and Wanner): rtol' = 0.1 rtol^(2/3), atol' = atol rtol' / rtol; by
+    # hand at rtol 1e-8: (1e-8)^(2/3) = 10^(-16/3) = 4.6416e-6, so rtol' = 4.6416e-7 and
+    # atol' = 1e-9 x 46.416 = 4.6416e-8
+    assert held_tolerances("bdf", 1e-8, 1e-9) == (1e-8, 1e-9)
+    rtol, atol = held_tolerances("radau5", 1e-8, 1e-9)
+    assert rtol == pytest.approx(4.6416e-7, rel=1e-4)
+    assert atol == pytest.approx(4.6416e-8, rel=1e-4)
 
 
 def test_a_pointing_error_below_the_floor_is_not_compared_with_the_paper() -> None:

@@ -11,7 +11,9 @@ from test_timeline import RECONTACT
 from flighttrain.model.build import build_model
 from flighttrain.scenario.load import load_scenario, parse_scenario
 from flighttrain.scenario.schema import Scenario
+from flighttrain.sim import detached
 from flighttrain.sim.driver import Run, integrate
+from flighttrain.sim.integrator import System, Tolerances
 
 G0 = 9.80665  # Earth standard gravity (USSA76), uniform in these runs
 
@@ -76,6 +78,33 @@ def test_a_detached_part_falls_freely_and_the_train_goes_on() -> None:
         idx = (off[nodes][:, None] + np.arange(3)).ravel()
         own, one = (np.abs(r.y[:, idx] - ref.y[:, idx]).max() for r in (run, coupled))
         assert own <= 1.5 * one, (nodes, own, one)
+
+
+def test_under_radau_a_detached_part_is_integrated_with_bdf_and_falls_freely(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The train on solver.method radau5, the released part on its own BDF system
+    (sim/detached.py says why); the part's momentum follows Newton's free fall as above."""
+    methods: list[str] = []
+
+    class Recording(detached.Solver):
+        def __init__(self, system: System, tol: Tolerances, *args: object) -> None:
+            methods.append(tol.method)
+            super().__init__(system, tol, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(detached, "Solver", Recording)
+    model = build_model(_with(parse_scenario(DROP), method="radau5"))
+    run = integrate(model)
+    assert run.complete, run.message
+    assert methods == ["bdf"]  # the part's; the train's Solver is the driver's
+    ((_, t_c, y_c),) = run.fired
+    off = model.layout.node_offset
+    part = [model.node_index("payload"), *range(1, model.node_index("hook") + 1)]
+    m = model.node_f[part, 0]
+    after = run.t > t_c
+    vz = run.y[after][:, off[part] + 5] @ m
+    expected = y_c[off[part] + 5] @ m - m.sum() * G0 * (run.t[after] - t_c)
+    assert np.max(np.abs(vz - expected)) < 1e-6 * m.sum() * G0
 
 
 def test_a_part_with_a_contact_pair_stays_in_the_train() -> None:

@@ -107,6 +107,8 @@ def test_robertson_reaches_the_reference_at_t_40(robertson: System, method: str)
     c = solver.counters
     if method == "bdf":
         assert c.steps < 2_000 and c.rhs_evaluations < 4_000 and c.jacobian_evaluations < 300
+    elif method == "radau5":  # three stages solved together: 255 steps, 85 Jacobians here
+        assert c.steps < 600 and c.jacobian_evaluations < 200
     else:  # a 6- or 7-stage method: about 3 and 5 times BDF5's steps here (1816, 2637)
         assert c.steps < 6_000 and c.jacobian_evaluations < 1_200
 

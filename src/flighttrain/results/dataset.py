@@ -17,7 +17,7 @@ from flighttrain.results import diagnostics as diag
 from flighttrain.results.contact import contact_law, contact_series, kinds, reported
 from flighttrain.results.deployment import deployment_checks
 from flighttrain.results.pointing import gondola_series
-from flighttrain.results.resolution import pointing_floor_arcsec
+from flighttrain.results.resolution import held_tolerances, pointing_floor_arcsec
 from flighttrain.results.ripstitch import ripstitch_links, ripstitch_series
 from flighttrain.results.swing import dataset_suspensions, headline, swing_series
 from flighttrain.scenario.load import scenario_to_toml
@@ -445,8 +445,9 @@ def _add_gondola(ds: xr.Dataset, model: Model, run: Run) -> None:
     )
     solver = model.scenario.solver
     gimbal_max = float(np.abs(g.gimbal_angle).max(axis=0).sum()) if len(run.t) else 0.0
+    rtol, atol_angle = held_tolerances(solver.method, solver.rtol, solver.atol_angle)
     ds.pointing_error_arcsec.attrs["resolution_floor_arcsec"] = pointing_floor_arcsec(
-        solver.rtol, solver.atol_angle, gimbal_max
+        rtol, atol_angle, gimbal_max
     )
     control = model.scenario.control
     ds.attrs["control_mode"] = control.mode if control is not None else "none"

@@ -12,7 +12,9 @@ restart (CVODE re-initialised at the segment's start), so a caller ends a segmen
 every discontinuity and the BDF history never spans a kink. The method-specific calls
 all sit in `Solver`'s construction, `_start`, `run`, `_count` and the output loop's
 entry points, so a second method (ARKODE's, whose calls have the same forms) can sit
-beside BDF without touching any system.
+beside BDF without touching any system; a third, the compiled Radau IIA(5) of
+sim/radau.py, takes its own branch (`_run_radau`, `_chunk`) over the same SUNDIALS
+vectors, band matrix and callbacks.
 """
 
 import ctypes
@@ -34,7 +36,8 @@ _INT_P = ctypes.POINTER(ctypes.c_int)
 
 @dataclass
 class Counters:
-    """Work done by the integrator, summed over segments (CVODE's own counters)."""
+    """Work done by the integrator, summed over segments (the method's own counters:
+    CVODE's, ARKODE's or sim.radau's)."""
 
     rhs_evaluations: int = 0
     jacobian_evaluations: int = 0
@@ -90,7 +93,8 @@ METHODS = (*_PREFIX, RADAU)
 
 
 class Solver:
-    """CVODE (or ARKODE, `Tolerances.method`) for one run of a `System` of n states:
+    """CVODE (or ARKODE, or sim.radau: `Tolerances.method`) for one run of a `System` of n
+    states:
     the SUNDIALS objects are made once and freed by `close` (or on leaving a `with`
     block, or when the Solver is collected); every segment re-initialises them.
 
