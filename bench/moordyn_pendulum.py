@@ -144,8 +144,9 @@ class Trajectory:
     timing: dict[str, float] = field(default_factory=dict)
 
 
-def scenario_dict(p: Pendulum, tol: float) -> dict[str, Any]:
-    """The case as a flighttrain scenario dict, rtol = atol_position = atol_velocity = tol."""
+def scenario_dict(p: Pendulum, tol: float, method: str = "bdf") -> dict[str, Any]:
+    """The case as a flighttrain scenario dict, rtol = atol_position = atol_velocity = tol,
+    integrated by solver.method `method`."""
     return {
         "name": f"pendulum-{p.segments}seg",
         "environment": "earth",
@@ -176,6 +177,7 @@ def scenario_dict(p: Pendulum, tol: float) -> dict[str, Any]:
             "rtol": tol,
             "atol_position": tol,
             "atol_velocity": tol,
+            "method": method,
         },
     }
 
@@ -206,11 +208,11 @@ def _best(runs: list[Trajectory]) -> Trajectory:
     return replace(runs[-1], wall_s=min(r.wall_s for r in runs), timing=best)
 
 
-def _flighttrain_once(p: Pendulum, tol: float) -> Trajectory:
+def _flighttrain_once(p: Pendulum, tol: float, method: str = "bdf") -> Trajectory:
     """From the scenario dict to the samples: validation, `build_model`, `integrate`, the
     bob positions and the top tension; timed, set-up apart."""
     start = _clock()
-    model = build_model(Scenario.model_validate(scenario_dict(p, tol)))
+    model = build_model(Scenario.model_validate(scenario_dict(p, tol, method)))
     setup = _since(start)
     t0 = time.perf_counter()
     run = integrate(model)
@@ -229,13 +231,15 @@ def _flighttrain_once(p: Pendulum, tol: float) -> Trajectory:
     return Trajectory("flighttrain", run.t, bob, ten, wall, work, _timing(setup, total))
 
 
-def run_flighttrain(p: Pendulum, tol: float, repeats: int = 1, warm_up: bool = False) -> Trajectory:
+def run_flighttrain(
+    p: Pendulum, tol: float, repeats: int = 1, warm_up: bool = False, method: str = "bdf"
+) -> Trajectory:
     """Integrate the case with flighttrain, each repeat from the scenario dict; `wall_s`
     is `integrate` alone, `timing` the whole (`_flighttrain_once`), each the best of
     repeats. warm_up: one untimed run first (loads Numba's compiled cache)."""
     if warm_up:
-        _flighttrain_once(p, tol)
-    return _best([_flighttrain_once(p, tol) for _ in range(repeats)])
+        _flighttrain_once(p, tol, method)
+    return _best([_flighttrain_once(p, tol, method) for _ in range(repeats)])
 
 
 def moordyn_input(p: Pendulum, cfl: float, scheme: str) -> str:
@@ -400,12 +404,13 @@ def reference(p: Pendulum) -> Trajectory:
     return _REFERENCES[p]
 
 
-def fixed_tolerance(p: Pendulum, repeats: int = REPEATS) -> dict[str, Any]:
-    """The comparison (module docstring): flighttrain at `FIXED_TOL`, MoorDyn at RK4 and
-    CFL 0.2, set-up counted on both sides, best of `repeats`; both against the reference.
-    Timings: the whole (total_*), the set-up and the run apart, CPU and wall [s]."""
+def fixed_tolerance(p: Pendulum, repeats: int = REPEATS, method: str = "bdf") -> dict[str, Any]:
+    """The comparison (module docstring): flighttrain at `FIXED_TOL` by solver.method
+    `method`, MoorDyn at RK4 and CFL 0.2, set-up counted on both sides, best of
+    `repeats`; both against the reference (BDF, whatever `method`). Timings: the whole
+    (total_*), the set-up and the run apart, CPU and wall [s]."""
     load = [os.getloadavg()[0]]
-    ft = run_flighttrain(p, FIXED_TOL, repeats, warm_up=True)
+    ft = run_flighttrain(p, FIXED_TOL, repeats, warm_up=True, method=method)
     load.append(os.getloadavg()[0])
     md = _best([run_moordyn(p) for _ in range(repeats)])
     load.append(os.getloadavg()[0])
@@ -427,7 +432,7 @@ def fixed_tolerance(p: Pendulum, repeats: int = REPEATS) -> dict[str, Any]:
         "segments": p.segments,
         "release": p.release,
         "t_end": p.t_end,
-        "flighttrain": {"rtol": FIXED_TOL, "atol": FIXED_TOL, **side(ft)},
+        "flighttrain": {"rtol": FIXED_TOL, "atol": FIXED_TOL, "method": method, **side(ft)},
         "moordyn": side(md),
         "ratio_cpu": tm[0]["total_cpu_s"] / tm[1]["total_cpu_s"],
         "ratio_wall": tm[0]["total_wall_s"] / tm[1]["total_wall_s"],
@@ -555,6 +560,9 @@ def main(argv: list[str]) -> int:
     a.add_argument("--t-end", type=float, default=10.0)
     a.add_argument("--release", choices=RELEASES, nargs="*", default=list(RELEASES))
     a.add_argument("--ladder", action="store_true", help="also the error-against-cost curve")
+    a.add_argument(
+        "--method", default="bdf", help="flighttrain's solver.method (the reference: BDF)"
+    )
     a.add_argument("--out", default=str(ROOT / "bench" / "results" / "moordyn_fixed_tol.json"))
     a.add_argument("--figure", default=str(ROOT / "docs" / "figures" / "speed-moordyn.png"))
     args = a.parse_args(argv)
@@ -567,13 +575,13 @@ def main(argv: list[str]) -> int:
         for n in args.segments
     ]
     start, load0 = _clock(), os.getloadavg()
-    fixed = [fixed_tolerance(p) for p in cases]
+    fixed = [fixed_tolerance(p, method=args.method) for p in cases]
     print(HEADER, *map(_row, fixed), sep="\n", flush=True)
     tol = dict(rtol=FIXED_TOL, atol_position=FIXED_TOL, atol_velocity=FIXED_TOL)
     out: dict[str, Any] = {
         "settings": {
             "case": asdict(Pendulum()) | {"t_end": args.t_end},
-            "flighttrain": tol | {"warm_up_runs": 1},
+            "flighttrain": tol | {"warm_up_runs": 1, "method": args.method},
             "moordyn": {"scheme": "RK4", "cfl": MOORDYN_CFL, "version": version("moordyn")},
             "repeats": REPEATS,
             "best_of": "minimum of each timing apart",
