@@ -105,8 +105,9 @@ def check_ready(scenario: Scenario | str | Path | Mapping[str, Any]) -> Model:
     except ValueError as err:  # an input the model cannot take: name it as the schema does
         raise ScenarioError(str(err).strip().splitlines()[0]) from err
     _check_start(model)
-    if sc.solver.method not in ("bdf", "radau5"):
-        from flighttrain.sim import arkode
+    from flighttrain.sim import arkode
+
+    if sc.solver.method in arkode.TABLES:  # the methods of ARKODE's library
         from flighttrain.sim.sundials import SundialsError
 
         try:

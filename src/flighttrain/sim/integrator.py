@@ -172,14 +172,12 @@ class Solver:
         lib, h, n, system = self.lib, self._handles, self.system.size, self.system
         if not h.extra:
             h.extra = [_made(lib.N_VNew_Serial(n, h.ctx), "N_VNew_Serial") for _ in range(5)]
-        ldim = int(self.header[api.H_LDIM])
-        data = lib.SUNBandMatrix_Data(h.a)
-        jac = np.ctypeslib.as_array((ctypes.c_double * (n * ldim)).from_address(data))
+        assert h.a is not None  # made in __init__
         ml, mu = system.bandwidth
         smu = int(self.header[api.H_SMU])
-        wk = radau.work(n, ml, mu, jac.reshape(n, ldim), smu, n_roots, system.jacobian is not None)
+        jac = sd.band_array(lib, h.a, n)
+        wk = radau.work(n, ml, mu, jac, smu, n_roots, system.jacobian is not None)
         arg, out, *tmp = h.extra
-        assert h.a is not None  # made in __init__
         wk.fns[:] = [system.rhs, system.jacobian or 0, system.roots or 0,
                      self.header.ctypes.data, arg, out, h.a, *tmp]  # fmt: skip
         return wk._replace(arg=sd.vector_array(lib, arg, n), out=sd.vector_array(lib, out, n))

@@ -104,6 +104,18 @@ def _locate(wk: Work, n_roots: int, t_lo: float, t_hi: float) -> tuple[int, floa
 
 
 @jit
+def _sample(wk: Work, t: float, t_out: F1, y_out: F2, k: int) -> None:
+    """Row k: the state at t in the last step, the step's own end at its end, else its
+    collocation polynomial."""
+    t_out[k] = t
+    if t == wk.s[S_T]:
+        y_out[k, :] = wk.y
+    else:
+        _dense(wk, t, wk.tmp)
+        y_out[k, :] = wk.tmp
+
+
+@jit
 def advance(
     wk: Work,
     outputs: F1,
@@ -122,13 +134,8 @@ def advance(
     n_roots = iv[I_N_ROOTS]
     taken = 0
     while i < len(outputs):
-        if outputs[i] <= s[S_T]:  # reached: from the last step's polynomial
-            t_out[k] = outputs[i]
-            if outputs[i] == s[S_T]:
-                y_out[k, :] = wk.y
-            else:
-                _dense(wk, outputs[i], wk.tmp)
-                y_out[k, :] = wk.tmp
+        if outputs[i] <= s[S_T]:  # reached
+            _sample(wk, outputs[i], t_out, y_out, k)
             k += 1
             i += 1
             if outputs[i - 1] >= t_stop:
@@ -150,14 +157,10 @@ def advance(
                 return i, k + 1, ROOT_FAILURE, taken
             if found:
                 while i < len(outputs) and outputs[i] < t_root:
-                    t_out[k] = outputs[i]
-                    _dense(wk, outputs[i], wk.tmp)
-                    y_out[k, :] = wk.tmp
+                    _sample(wk, outputs[i], t_out, y_out, k)
                     k += 1
                     i += 1
-                t_out[k] = t_root
-                _dense(wk, t_root, wk.tmp)
-                y_out[k, :] = wk.y if t_root == s[S_T] else wk.tmp
+                _sample(wk, t_root, t_out, y_out, k)
                 return i, k + 1, ROOT_RETURN, taken
             wk.g_old[:n_roots] = wk.g_new[:n_roots]
     return i, k, NORMAL, taken

@@ -227,3 +227,9 @@ def vector_array(lib: Library, v: int, n: int) -> np.ndarray:
     """A NumPy view (n,) of a serial N_Vector's data."""
     ptr = lib.N_VGetArrayPointer(v)
     return np.ctypeslib.as_array(ctypes.cast(ptr, _P(_real)), (n,))
+
+
+def band_array(lib: Library, a: int, n: int) -> np.ndarray:
+    """A NumPy view (n, ldim) of a band SUNMatrix's storage (model/band.py's layout)."""
+    ptr = lib.SUNBandMatrix_Data(a)
+    return np.ctypeslib.as_array(ctypes.cast(ptr, _P(_real)), (n, lib.SUNBandMatrix_LDim(a)))
