@@ -40,18 +40,18 @@ def factor(a: NDArray[Any], ml: int, smu: int, piv: NDArray[np.int64]) -> int:
                 x = a[j, smu + k - j]
                 a[j, smu + k - j] = a[j, smu + p - j]
                 a[j, smu + p - j] = x
-        col_k = a[k]
-        inv = 1.0 / col_k[smu]
-        m = last - k  # the multipliers: col_k[smu + 1 : smu + 1 + m]
-        for r in range(smu + 1, smu + 1 + m):
-            col_k[r] *= inv
+        m = last - k
+        inv = 1.0 / a[k, smu]
+        mult = a[k, smu + 1 : smu + 1 + m]  # the multipliers l_ik, i = k + 1 ... last
+        for r in range(m):
+            mult[r] *= inv
         for j in range(k + 1, last_col + 1):
-            col_j = a[j]
-            base = smu + k - j  # col_j[base + r] is row k + r
-            akj = col_j[base]
+            base = smu + k - j  # a[j, base + r] is row k + r of column j
+            akj = a[j, base]
             if akj != 0.0:
-                for r in range(1, m + 1):
-                    col_j[base + r] -= col_k[smu + r] * akj
+                col = a[j, base + 1 : base + 1 + m]
+                for r in range(m):
+                    col[r] -= mult[r] * akj
     piv[n - 1] = n - 1
     return n if a[n - 1, smu] == 0.0 else 0
 
@@ -66,10 +66,14 @@ def solve(a: NDArray[Any], ml: int, smu: int, piv: NDArray[np.int64], b: NDArray
         if p != k:
             b[p] = b[k]
             b[k] = t
-        for i in range(k + 1, min(n - 1, k + ml) + 1):
-            b[i] -= a[k, smu + i - k] * t
+        m = min(n - 1, k + ml) - k
+        mult, rows = a[k, smu + 1 : smu + 1 + m], b[k + 1 : k + 1 + m]
+        for r in range(m):
+            rows[r] -= mult[r] * t
     for k in range(n - 1, -1, -1):
         b[k] /= a[k, smu]
         t = b[k]
-        for i in range(max(0, k - smu), k):
-            b[i] -= a[k, smu + i - k] * t
+        lo = max(0, k - smu)
+        col, rows = a[k, smu + lo - k : smu], b[lo:k]
+        for r in range(k - lo):
+            rows[r] -= col[r] * t
