@@ -34,8 +34,10 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check src tests bench studies
 	$(BIN)/mypy
 
+# two workers (the machine's two cores), each taking whole files: the suite in about
+# 10 minutes instead of 19 on a fresh checkout (Numba compiling the core included)
 test: lint
-	$(BIN)/pytest
+	$(BIN)/pytest -n 2 --dist loadfile
 
 bench: $(STAMP)
 	$(BIN)/pip install --quiet -e ".[test,bench]"
