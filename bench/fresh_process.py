@@ -1,14 +1,28 @@
 """Import plus first run of a preset in a fresh Python process (Numba's cache warm).
 
+    .venv/bin/python bench/fresh_process.py [PRESET ...] [--command] [-o FILE]
+
 The parent times the whole child process, interpreter start-up included; the child
 reports how the time splits between `import flighttrain` and `flighttrain.simulate`
 (which also builds the results dataset). A first child warms the on-disk cache.
+
+With --command, what a user types is timed too: `flighttrain run PRESET -o DIR
+--overwrite`, whole, with its figures and with --no-plots; and, in one more child, the
+same steps one after the other with their times (imports, build, integration and
+dataset, the NetCDF file, the figures). Each time is the best of the repeats, wall and
+CPU (the child's user + system time), with the load average beside it; results saved to
+bench/results/FILE (default fresh_process.json).
 """
 
+import argparse
 import json
+import os
+import resource
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 from typing import Any
 
 CHILD = """
@@ -21,6 +35,46 @@ t2 = time.perf_counter()
 print(json.dumps({{"import_s": t1 - t0, "simulate_s": t2 - t1, "status": ds.attrs["status"]}}))
 """
 
+#: the steps of `flighttrain run`, one after the other, each timed (wall, CPU)
+STEPS = """
+import json, sys, time
+from pathlib import Path
+marks, w0, c0 = {{}}, time.perf_counter(), time.process_time()
+def mark(what):
+    global w0, c0
+    marks[what] = (time.perf_counter() - w0, time.process_time() - c0)
+    w0, c0 = time.perf_counter(), time.process_time()
+import flighttrain.cli
+mark("import (the command's modules)")
+from flighttrain import api
+from flighttrain.interrupts import guard
+from flighttrain.results.io import write_netcdf
+model = api.check_ready({preset!r})
+mark("scenario and model")
+with guard() as g:
+    ds = api._integrate(model, None, g)
+mark("integration and dataset")
+out = Path({out!r})
+write_netcdf(ds, out / "result.nc")
+mark("NetCDF file")
+from flighttrain.plots.run import run_figures
+run_figures(ds, out)
+mark("figures (matplotlib's import included)")
+print(json.dumps(marks))
+"""
+
+
+def _child_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _timed(cmd: list[str]) -> tuple[float, float, str]:
+    """(wall, CPU) of one child process, and what it printed."""
+    c0, w0 = _child_cpu(), time.perf_counter()
+    out = subprocess.run(cmd, check=True, capture_output=True)
+    return time.perf_counter() - w0, _child_cpu() - c0, out.stdout.decode()
+
 
 def fresh_process(preset: str, repeats: int = 3) -> dict[str, Any]:
     """Best of `repeats` fresh processes that import flighttrain and run `preset`."""
@@ -28,14 +82,62 @@ def fresh_process(preset: str, repeats: int = 3) -> dict[str, Any]:
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)  # warm
     best: dict[str, Any] = {"total_s": float("inf")}
     for _ in range(repeats):
-        start = time.perf_counter()
-        out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
-        total = time.perf_counter() - start
+        total, cpu, text = _timed([sys.executable, "-c", code])
         if total < best["total_s"]:
-            best = {"total_s": total, **json.loads(out.stdout.decode().strip().splitlines()[-1])}
+            best = {"total_s": total, "cpu_s": cpu, **json.loads(text.strip().splitlines()[-1])}
     return {"preset": preset, **best}
 
 
+def command(preset: str, repeats: int = 3) -> dict[str, Any]:
+    """`flighttrain run preset` in fresh processes: whole (with figures, and without),
+    best of `repeats`, and split into its steps (the best of `repeats` per step)."""
+    exe = str(Path(sys.executable).with_name("flighttrain"))
+    out: dict[str, Any] = {"preset": preset, "load": os.getloadavg()[0]}
+    with tempfile.TemporaryDirectory(prefix="bench-fresh-") as tmp:
+        base = [exe, "run", preset, "-o", f"{tmp}/out", "--overwrite", "--quiet"]
+        subprocess.run(base, check=True, capture_output=True)  # warm the cache
+        for label, cmd in (("run", base), ("run --no-plots", [*base, "--no-plots"])):
+            runs = [_timed(cmd)[:2] for _ in range(repeats)]
+            out[label] = {"wall_s": min(w for w, _ in runs), "cpu_s": min(c for _, c in runs)}
+        code = STEPS.format(preset=preset, out=f"{tmp}/out")
+        steps: dict[str, list[float]] = {}
+        for _ in range(repeats):
+            for what, (wall, cpu) in json.loads(_timed([sys.executable, "-c", code])[2]).items():
+                best = steps.setdefault(what, [wall, cpu])
+                best[0], best[1] = min(best[0], wall), min(best[1], cpu)
+        out["steps"] = {k: {"wall_s": w, "cpu_s": c} for k, (w, c) in steps.items()}
+    out["load_after"] = os.getloadavg()[0]
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("presets", nargs="*", default=["descent-fast", "pointing-gust-paper"])
+    p.add_argument("--command", action="store_true", help="time `flighttrain run` too")
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("-o", default="fresh_process.json")
+    a = p.parse_args()
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import measure
+
+    result: dict[str, Any] = {"provenance": measure.provenance(), "simulate": [], "command": []}
+    for name in a.presets:
+        r = fresh_process(name, a.repeats)
+        result["simulate"].append(r)
+        print(f"{name}: import + simulate in a fresh process {r['total_s']:.2f} s wall, "
+              f"{r['cpu_s']:.2f} s CPU (import {r['import_s']:.2f} s, simulate "
+              f"{r['simulate_s']:.2f} s)", flush=True)  # fmt: skip
+        if a.command:
+            c = command(name, a.repeats)
+            result["command"].append(c)
+            for label in ("run", "run --no-plots"):
+                print(f"  flighttrain {label}: {c[label]['wall_s']:.2f} s wall, "
+                      f"{c[label]['cpu_s']:.2f} s CPU", flush=True)  # fmt: skip
+            for what, t in c["steps"].items():
+                print(f"    {what:40s} {t['wall_s']:5.2f} s wall {t['cpu_s']:5.2f} s CPU")
+            print(f"  load {c['load']:.1f} -> {c['load_after']:.1f}", flush=True)
+    print(f"saved {measure.save(a.o, result)}")
+
+
 if __name__ == "__main__":
-    for name in sys.argv[1:] or ["descent-fast", "pointing-gust-paper"]:
-        print(fresh_process(name))
+    main()

@@ -27,11 +27,11 @@ _MARKERS = {"point_mass": "s", "rigid_gondola": "s", "anchor": "^", "parachute":
 
 
 def _components(
-    n_nodes: int, ends: list[tuple[int, int]], active: NDArray[np.bool_]
+    n_nodes: int, ends: NDArray[np.int64], active: NDArray[np.bool_]
 ) -> NDArray[np.int32]:
-    """Connected-component label of every node through the active links."""
-    pairs = np.array([e for e, on in zip(ends, active, strict=True) if on], dtype=int)
-    pairs = pairs.reshape(-1, 2)
+    """Connected-component label of every node through the active links (ends: (links,
+    2) lower and upper node)."""
+    pairs = ends[active]
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), (n_nodes, n_nodes))
     return connected_components(graph, directed=False)[1]
 
@@ -52,7 +52,9 @@ class TrainView:
         self.ds = ds
         self.names = [str(n) for n in ds.node_name.values]
         self.kinds = [str(k) for k in ds.node_kind.values]
-        self.ends = list(zip(ds.link_lower_node.values, ds.link_upper_node.values, strict=True))
+        #: (links, 2): each link's lower and upper node
+        self.ends = np.stack([ds.link_lower_node.values, ds.link_upper_node.values], axis=1)
+        self.ends = self.ends.astype(np.int64).reshape(-1, 2)
         self.pos = ds.node_position.values
         self.active = ds.link_active.values.astype(bool)
         self.bodies = [i for i, k in enumerate(self.kinds) if k != "tether"]
@@ -85,10 +87,14 @@ class TrainView:
         """The train at sample k, shifted so that `centre` (x, z) is at the origin."""
         on = self.attached(k)
         xz = self.pos[k][:, [0, 2]] - centre
-        for j, (a, b) in enumerate(self.ends):
-            if self.active[k, j]:
-                faint = not (on[a] and on[b])
-                ax.plot(xz[[a, b], 0], xz[[a, b], 1], color="0.75" if faint else "k", lw=0.8)
+        links = self.ends[self.active[k]]
+        joined = on[links[:, 0]] & on[links[:, 1]]
+        for pick, color in ((~joined, "0.75"), (joined, "k")):  # released first, beneath
+            if pick.any():  # one line per colour, its links apart at NaN breaks
+                ends = xz[links[pick]]  # (links, 2 ends, x z)
+                gaps = np.full((len(ends), 1, 2), np.nan)
+                path = np.concatenate([ends, gaps], axis=1).reshape(-1, 2)
+                ax.plot(path[:, 0], path[:, 1], color=color, lw=0.8)
         for c, i in enumerate(self.bodies):
             alpha = 1.0 if on[i] else 0.3
             color = f"C{c % 10}"
