@@ -9,9 +9,13 @@ reports how the time splits between `import flighttrain` and `flighttrain.simula
 With --command, what a user types is timed too: `flighttrain run PRESET -o DIR
 --overwrite`, whole, with its figures and with --no-plots; and, in one more child, the
 same steps one after the other with their times (imports, build, integration and
-dataset, the NetCDF file, the figures). Each time is the best of the repeats, wall and
-CPU (the child's user + system time), with the load average beside it; results saved to
-bench/results/FILE (default fresh_process.json).
+dataset, the NetCDF file, the figures); the import of each heavy package in a fresh
+process; the load of each compiled function from Numba's cache during a run; and the
+interpreter's start-up and exit around a run (its wall time less the run's own), also
+with the exit skipped (os._exit) to show what the shutdown itself costs. Each
+time is the best of the repeats, wall and CPU (the child's user + system time), with
+the load average beside it; results saved to bench/results/FILE (default
+fresh_process.json, the record: name another file for a trial).
 """
 
 import argparse
@@ -64,6 +68,50 @@ print(json.dumps(marks))
 """
 
 
+#: the heavy packages a run imports, each timed in a fresh process after NumPy
+PACKAGES = ("xarray", "scipy.interpolate", "scipy.optimize", "numba", "pydantic", "netCDF4")
+
+IMPORT = """
+import time, numpy
+t0 = time.perf_counter()
+import {module}
+print(time.perf_counter() - t0)
+"""
+
+#: the compiled functions a run loads from Numba's cache, each load timed
+LOADS = """
+import json, time
+from numba.core import caching
+loads, load = [], caching.Cache.load_overload
+def timed(self, sig, target_context):
+    t0 = time.perf_counter()
+    out = load(self, sig, target_context)
+    name = str(getattr(self, "_name", "?")).removeprefix("<function ").split(" at ")[0]
+    loads.append((name, time.perf_counter() - t0))
+    return out
+caching.Cache.load_overload = timed
+import flighttrain
+flighttrain.simulate({preset!r})
+print(json.dumps(loads))
+"""
+
+
+#: a run, then the interpreter's own shutdown (or none: os._exit), timed from outside
+SHUTDOWN = """
+import json, os, sys, time
+t0 = time.perf_counter()
+import flighttrain
+flighttrain.simulate({preset!r})
+print(json.dumps(time.perf_counter() - t0), flush=True)
+if {skip}:
+    os._exit(0)
+"""
+
+
+def _last_line(text: str) -> Any:
+    return json.loads(text.strip().splitlines()[-1])
+
+
 def _child_cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
@@ -84,7 +132,7 @@ def fresh_process(preset: str, repeats: int = 3) -> dict[str, Any]:
     for _ in range(repeats):
         total, cpu, text = _timed([sys.executable, "-c", code])
         if total < best["total_s"]:
-            best = {"total_s": total, "cpu_s": cpu, **json.loads(text.strip().splitlines()[-1])}
+            best = {"total_s": total, "cpu_s": cpu, **_last_line(text)}
     return {"preset": preset, **best}
 
 
@@ -102,10 +150,25 @@ def command(preset: str, repeats: int = 3) -> dict[str, Any]:
         code = STEPS.format(preset=preset, out=f"{tmp}/out")
         steps: dict[str, list[float]] = {}
         for _ in range(repeats):
-            for what, (wall, cpu) in json.loads(_timed([sys.executable, "-c", code])[2]).items():
+            for what, (wall, cpu) in _last_line(_timed([sys.executable, "-c", code])[2]).items():
                 best = steps.setdefault(what, [wall, cpu])
                 best[0], best[1] = min(best[0], wall), min(best[1], cpu)
         out["steps"] = {k: {"wall_s": w, "cpu_s": c} for k, (w, c) in steps.items()}
+    out["imports_s"] = {
+        m: min(float(_timed([sys.executable, "-c", IMPORT.format(module=m)])[2]) for _ in
+               range(repeats))
+        for m in PACKAGES
+    }  # fmt: skip
+    for label, skip in (("shutdown_s", False), ("shutdown_skipped_s", True)):
+        times = []
+        for _ in range(repeats):
+            wall, _cpu, text = _timed(
+                [sys.executable, "-c", SHUTDOWN.format(preset=preset, skip=skip)]
+            )
+            times.append(wall - float(_last_line(text)))
+        out[label] = min(times)  # start-up and exit: the child's wall less its own run
+    loads = _last_line(_timed([sys.executable, "-c", LOADS.format(preset=preset)])[2])
+    out["cache_loads_s"] = sorted(([n, t] for n, t in loads), key=lambda x: -x[1])
     out["load_after"] = os.getloadavg()[0]
     return out
 
@@ -135,6 +198,15 @@ def main() -> None:
                       f"{c[label]['cpu_s']:.2f} s CPU", flush=True)  # fmt: skip
             for what, t in c["steps"].items():
                 print(f"    {what:40s} {t['wall_s']:5.2f} s wall {t['cpu_s']:5.2f} s CPU")
+            print("  imports, each in a fresh process after NumPy: " + ", ".join(
+                f"{m} {t:.2f} s" for m, t in c["imports_s"].items()))  # fmt: skip
+            print(f"  interpreter start-up and exit around a run: {c['shutdown_s']:.2f} s "
+                  f"({c['shutdown_skipped_s']:.2f} s with os._exit)")  # fmt: skip
+            loads = c["cache_loads_s"]
+            print(
+                f"  Numba cache loads: {sum(t for _, t in loads):.2f} s for {len(loads)}, "
+                "the largest " + ", ".join(f"{n} {t:.2f} s" for n, t in loads[:3])
+            )
             print(f"  load {c['load']:.1f} -> {c['load_after']:.1f}", flush=True)
     print(f"saved {measure.save(a.o, result)}")
 

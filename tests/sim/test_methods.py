@@ -36,8 +36,9 @@ def test_pendulum_period(method: str) -> None:
     damping = math.sqrt(ea / length * m) * length / 4  # the stretch bounce damped, as there
     train = hanging_train(m, length, 4, 1e-4, ea, damping=damping)
     period0 = 2 * math.pi * math.sqrt(length / G0)
-    # rtol 1e-6 is far inside the 1 % asked of the period; at 1e-8 the stiff stretch
-    # bounce of the 0.25-g line nodes took ESDIRK4 2.8 M rhs (19 s), ESDIRK5 81 s
+    # rtol 1e-6 (atol 1e-7) is far inside the 1 % asked of the period; at the default
+    # 1e-8 the stiff stretch bounce of the 0.25-g line nodes took ESDIRK4 2.8 M rhs
+    # (19 s), ESDIRK5 81 s
     sc = make_scenario(
         train, tilt_deg=tilt, t_end=4.2 * period0, output_rate=50.0, rtol=1e-6, atol=1e-7
     )

@@ -120,10 +120,9 @@ def _why(err: BaseException, folder: Path) -> str:
 
 
 def _encoding(ds: xr.Dataset) -> dict[str, dict[str, object]]:
-    """Every float variable deflated at zlib's level 1 after HDF5's byte shuffle: on
-    descent-fast's 14 MB of samples, 8.6 MB written in 0.52 s of CPU, against 8.4 MB in
-    0.72 s at level 4 and 14.1 MB in 0.05 s uncompressed (measured in one session); the
-    samples compress little beyond what the shuffle gives."""
+    """Every float variable deflated at zlib's level 1, after HDF5's byte shuffle
+    (xarray's default, kept explicit): level 4 writes a file only about 2 % smaller for
+    1.2 times the CPU (bench/netcdf_write.py)."""
     return {
         str(name): {"zlib": True, "complevel": 1, "shuffle": True}
         for name, var in ds.data_vars.items()
