@@ -31,6 +31,7 @@ from test_solver_problems import (
 )  # fmt: skip
 
 from flighttrain.sim import callback_api as api
+from flighttrain.sim import radau
 from flighttrain.sim.integrator import Solver, System
 
 HIRES_T = 321.8122
@@ -93,6 +94,26 @@ def test_hires_reaches_the_reference_and_its_error_follows_rtol(hires: System) -
     assert errors[1e-9] < errors[1e-6] / 100.0, errors
     # 415 steps at 1e-9 here; a lost Jacobian or a wrong band costs thousands
     assert solver.counters.steps < 1_000, solver.counters
+
+
+def test_the_newton_matrices_are_factored_on_the_band_the_jacobian_fills(
+    hires: System,
+) -> None:
+    """HIRES' Jacobian (Hairer and Wanner, sec. IV.10) reaches 2 below and 2 above the
+    diagonal; declared as 3 and 2, or as the full 7 and 7, the factors are taken on that
+    filled band, and the run is the same to the last bit (a band LU with partial
+    pivoting keeps the zeros outside the band: Golub and Van Loan, sec. 4.3)."""
+    tol = _tolerances(8, 1e-8, 1e-12, method="radau5")
+    runs = []
+    for bands in ((3, 2), (7, 7)):
+        system = System(8, hires.rhs, bands, jacobian=hires.jacobian)
+        step, solver = _run(system, tol, HIRES_Y0, [1.0, 10.0, HIRES_T])
+        assert step.ok
+        iv = solver._work.iv
+        assert (iv[radau.I_LU_ML], iv[radau.I_LU_MU]) == (2, 2)
+        runs.append(step)
+    np.testing.assert_array_equal(runs[0].y, runs[1].y)
+    np.testing.assert_array_equal(runs[0].t, runs[1].t)
 
 
 def test_robertson_to_1e11(robertson: System) -> None:  # noqa: F811

@@ -86,8 +86,8 @@ THET = 1e-3
 QUOT1, QUOT2 = 0.99, 2.0
 # the integers of `Work.iv`
 (I_STEPS, I_NFEV, I_NJEV, I_NLU, I_HAVE_SOL, I_CURRENT_JAC, I_LU_OK, I_ML, I_MU, I_JSMU,
- I_HAS_JAC, I_N_ROOTS) = range(12)  # fmt: skip
-N_INTS = 12
+ I_HAS_JAC, I_N_ROOTS, I_LU_ML, I_LU_MU) = range(14)  # fmt: skip
+N_INTS = 14
 
 
 class Work(NamedTuple):
@@ -112,7 +112,7 @@ class Work(NamedTuple):
     dw: F2  #: (3, n)
     q: F2  #: (3, n) the dense output's coefficients
     jac: F2  #: the data of the band SUNMatrix A_JMAT: the Jacobian
-    m_re: F2  #: (n, 2 ml + mu + 1) the real Newton matrix's factors
+    m_re: F2  #: (n, 2 ml + mu + 1) the real Newton matrix's factors (band I_LU_ML, I_LU_MU)
     m_cx: NDArray[np.complex128]  #: the complex one's
     piv_re: NDArray[np.int64]
     piv_cx: NDArray[np.int64]
@@ -216,9 +216,28 @@ def _jacobian(wk: Work, t: float) -> bool:
 
 
 @jit
-def _factor(wk: Work, h: float) -> bool:
-    """The Newton matrices MU_REAL / h I - J and MU_COMPLEX / h I - J, factored."""
+def _filled_band(wk: Work) -> tuple[int, int]:
+    """The lower and upper bandwidth the Jacobian in wk.jac fills (its nonzero entries),
+    within the declared one: a node chain's is 11 and 8 where 12 and 12 are declared."""
     ml, mu, jsmu = wk.iv[I_ML], wk.iv[I_MU], wk.iv[I_JSMU]
+    n = len(wk.y)
+    lower = upper = 0
+    for j in range(n):
+        for i in range(max(0, j - mu), min(n, j + ml + 1)):
+            if wk.jac[j, jsmu + i - j] != 0.0:
+                lower, upper = max(lower, i - j), max(upper, j - i)
+    return lower, upper
+
+
+@jit
+def _factor(wk: Work, h: float) -> bool:
+    """The Newton matrices MU_REAL / h I - J and MU_COMPLEX / h I - J, factored on the
+    band J fills: an LU with partial pivoting keeps a band matrix's zeros outside its
+    band (Golub and Van Loan, Matrix Computations, sec. 4.3), so the factors
+    and the solves are the same, for less work, as on the declared band."""
+    jsmu = wk.iv[I_JSMU]
+    ml, mu = _filled_band(wk)
+    wk.iv[I_LU_ML], wk.iv[I_LU_MU] = ml, mu
     n = len(wk.y)
     smu = ml + mu
     wk.m_re[:, :] = 0.0
@@ -249,7 +268,7 @@ def _increment(wk: Work, t: float, h: float) -> float:
     stages wk.z and their transform wk.w: its scaled RMS norm; -1 if the right-hand side
     failed recoverably, -2 if not (Hairer and Wanner, sec. IV.8, eqs. 8.20-8.21)."""
     n = len(wk.y)
-    ml, smu = wk.iv[I_ML], wk.iv[I_ML] + wk.iv[I_MU]
+    ml, smu = wk.iv[I_LU_ML], wk.iv[I_LU_ML] + wk.iv[I_LU_MU]  # the factors' band
     m_re, m_cx = MU_REAL / h, MU_COMPLEX / h
     for s in range(3):
         wk.tmp[:] = wk.y + wk.z[s]
@@ -384,7 +403,7 @@ def _error(wk: Work, t: float, h: float, rejected: bool) -> float:
     """The embedded third-order error estimate of the step in wk.z, scaled RMS norm
     (RADAU5's ESTRAD: after a rejection or on a segment's first step, refined by one more
     solve); inf if that right-hand side failed recoverably, -1 if not."""
-    ml, smu = wk.iv[I_ML], wk.iv[I_ML] + wk.iv[I_MU]
+    ml, smu = wk.iv[I_LU_ML], wk.iv[I_LU_ML] + wk.iv[I_LU_MU]  # the factors' band
     rtol = wk.s[S_RTOL]
     for j in range(len(wk.y)):
         wk.fz[0, j] = (E[0] * wk.z[0, j] + E[1] * wk.z[1, j] + E[2] * wk.z[2, j]) / h
