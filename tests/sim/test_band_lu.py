@@ -49,3 +49,24 @@ def test_a_singular_band_matrix_is_reported() -> None:
     dense = np.diag([1.0, 2.0, 0.0, 4.0])
     piv = np.zeros(4, dtype=np.int64)
     assert band_lu.factor(_band(dense, 1, 1), 1, 2, piv) == 3  # the third pivot is zero
+
+
+@pytest.mark.parametrize("dtype", [float, complex])
+def test_a_band_declared_wider_than_filled_gives_the_same_bits(dtype: type) -> None:
+    """The Radau method factors on the band its Jacobian fills, not the declared one: with
+    partial pivoting, L stays within the lower band and U within ml + mu (Golub and Van
+    Loan, Matrix Computations, sec. 4.3, band elimination with partial pivoting), so
+    the same pivots and the same solution, bit for bit, come from either storage."""
+    rng = np.random.default_rng(7)
+    n, ml, mu = 40, 3, 2
+    dense = _random_band(rng, n, ml, mu, dtype)
+    b = rng.standard_normal(n) + (1j * rng.standard_normal(n) if dtype is complex else 0.0)
+    out = []
+    for wide_l, wide_u in ((ml, mu), (ml + 4, mu + 5)):
+        a, piv, x = _band(dense, wide_l, wide_u), np.zeros(n, dtype=np.int64), b.copy()
+        assert band_lu.factor(a, wide_l, wide_l + wide_u, piv) == 0
+        band_lu.solve(a, wide_l, wide_l + wide_u, piv, x)
+        out.append((piv, x))
+    assert (out[0][0] != np.arange(n)).sum() > 5  # rows were swapped
+    np.testing.assert_array_equal(out[0][0], out[1][0])
+    assert out[0][1].tobytes() == out[1][1].tobytes()

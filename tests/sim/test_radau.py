@@ -101,8 +101,8 @@ def test_the_newton_matrices_are_factored_on_the_band_the_jacobian_fills(
 ) -> None:
     """HIRES' Jacobian (Hairer and Wanner, sec. IV.10) reaches 2 below and 2 above the
     diagonal; declared as 3 and 2, or as the full 7 and 7, the factors are taken on that
-    filled band, and the run is the same to the last bit (a band LU with partial
-    pivoting keeps the zeros outside the band: Golub and Van Loan, sec. 4.3)."""
+    filled band, and the run is the same to the last bit (that the filled band's factors
+    are the declared band's is tests/sim/test_band_lu.py's)."""
     tol = _tolerances(8, 1e-8, 1e-12, method="radau5")
     runs = []
     for bands in ((3, 2), (7, 7)):

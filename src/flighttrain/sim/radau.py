@@ -233,8 +233,9 @@ def _filled_band(wk: Work) -> tuple[int, int]:
 def _factor(wk: Work, h: float) -> bool:
     """The Newton matrices MU_REAL / h I - J and MU_COMPLEX / h I - J, factored on the
     band J fills: an LU with partial pivoting keeps a band matrix's zeros outside its
-    band (Golub and Van Loan, Matrix Computations, sec. 4.3), so the factors
-    and the solves are the same, for less work, as on the declared band."""
+    band (Golub and Van Loan, Matrix Computations, sec. 4.3), so wherever the factors
+    are finite they and the solves are the same, for less work, as on the declared band
+    (tests/sim/test_band_lu.py)."""
     jsmu = wk.iv[I_JSMU]
     ml, mu = _filled_band(wk)
     wk.iv[I_LU_ML], wk.iv[I_LU_MU] = ml, mu
