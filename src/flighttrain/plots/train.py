@@ -54,7 +54,7 @@ class TrainView:
         self.kinds = [str(k) for k in ds.node_kind.values]
         #: (links, 2): each link's lower and upper node
         self.ends = np.stack([ds.link_lower_node.values, ds.link_upper_node.values], axis=1)
-        self.ends = self.ends.astype(np.int64).reshape(-1, 2)
+        self.ends = self.ends.astype(np.int64)
         self.pos = ds.node_position.values
         self.active = ds.link_active.values.astype(bool)
         self.bodies = [i for i, k in enumerate(self.kinds) if k != "tether"]

@@ -184,38 +184,6 @@ def _g(wk: Work, t: float, v: F1, g: F1) -> bool:
 
 
 @jit
-def _jacobian(wk: Work, t: float) -> bool:
-    """The Jacobian at (t, wk.y) into wk.jac: the system's, or by difference quotients
-    of the right-hand side in groups of ml + mu + 1 columns (Curtis, Powell and Reid,
-    1974), with the increment sqrt(eps) max(|y_j|, atol_j / rtol)."""
-    wk.jac[:, :] = 0.0
-    wk.iv[I_NJEV] += 1
-    ml, mu, smu = wk.iv[I_ML], wk.iv[I_MU], wk.iv[I_JSMU]
-    if wk.iv[I_HAS_JAC]:
-        wk.arg[:] = wk.y
-        wk.out[:] = wk.f
-        a = wk.fns
-        flag = call_d_p7(
-            a[A_JAC], t, a[A_ARG], a[A_OUT], a[A_JMAT], a[A_USER], a[A_TMP1], a[A_TMP2], a[A_TMP3]
-        )
-        return flag == 0
-    n = len(wk.y)
-    width = ml + mu + 1
-    rel = np.sqrt(EPS)
-    for g in range(min(width, n)):
-        wk.tmp[:] = wk.y
-        for j in range(g, n, width):
-            wk.tmp[j] += rel * max(abs(wk.y[j]), wk.atol[j] / wk.s[S_RTOL])
-        if _f(wk, t, wk.tmp, wk.err) != OK:
-            return False
-        for j in range(g, n, width):
-            inc = wk.tmp[j] - wk.y[j]
-            for i in range(max(0, j - mu), min(n, j + ml + 1)):
-                wk.jac[j, smu + i - j] = (wk.err[i] - wk.f[i]) / inc
-    return True
-
-
-@jit
 def _filled_band(wk: Work) -> tuple[int, int]:
     """The lower and upper bandwidth the Jacobian in wk.jac fills (its nonzero entries),
     within the declared one: a node chain's is 11 and 8 where 12 and 12 are declared."""
@@ -230,15 +198,50 @@ def _filled_band(wk: Work) -> tuple[int, int]:
 
 
 @jit
+def _jacobian(wk: Work, t: float) -> bool:
+    """The Jacobian at (t, wk.y) into wk.jac: the system's, or by difference quotients
+    of the right-hand side in groups of ml + mu + 1 columns (Curtis, Powell and Reid,
+    1974), with the increment sqrt(eps) max(|y_j|, atol_j / rtol); then the band it
+    fills (I_LU_ML, I_LU_MU), on which the Newton matrices are factored."""
+    wk.jac[:, :] = 0.0
+    wk.iv[I_NJEV] += 1
+    ml, mu, smu = wk.iv[I_ML], wk.iv[I_MU], wk.iv[I_JSMU]
+    if wk.iv[I_HAS_JAC]:
+        wk.arg[:] = wk.y
+        wk.out[:] = wk.f
+        a = wk.fns
+        flag = call_d_p7(
+            a[A_JAC], t, a[A_ARG], a[A_OUT], a[A_JMAT], a[A_USER], a[A_TMP1], a[A_TMP2], a[A_TMP3]
+        )
+        if flag != 0:
+            return False
+        wk.iv[I_LU_ML], wk.iv[I_LU_MU] = _filled_band(wk)
+        return True
+    n = len(wk.y)
+    width = ml + mu + 1
+    rel = np.sqrt(EPS)
+    for g in range(min(width, n)):
+        wk.tmp[:] = wk.y
+        for j in range(g, n, width):
+            wk.tmp[j] += rel * max(abs(wk.y[j]), wk.atol[j] / wk.s[S_RTOL])
+        if _f(wk, t, wk.tmp, wk.err) != OK:
+            return False
+        for j in range(g, n, width):
+            inc = wk.tmp[j] - wk.y[j]
+            for i in range(max(0, j - mu), min(n, j + ml + 1)):
+                wk.jac[j, smu + i - j] = (wk.err[i] - wk.f[i]) / inc
+    wk.iv[I_LU_ML], wk.iv[I_LU_MU] = _filled_band(wk)
+    return True
+
+
+@jit
 def _factor(wk: Work, h: float) -> bool:
     """The Newton matrices MU_REAL / h I - J and MU_COMPLEX / h I - J, factored on the
     band J fills: an LU with partial pivoting keeps a band matrix's zeros outside its
     band (Golub and Van Loan, Matrix Computations, sec. 4.3), so wherever the factors
     are finite they and the solves are the same, for less work, as on the declared band
     (tests/sim/test_band_lu.py)."""
-    jsmu = wk.iv[I_JSMU]
-    ml, mu = _filled_band(wk)
-    wk.iv[I_LU_ML], wk.iv[I_LU_MU] = ml, mu
+    jsmu, ml, mu = wk.iv[I_JSMU], wk.iv[I_LU_ML], wk.iv[I_LU_MU]  # `_jacobian` set the band
     n = len(wk.y)
     smu = ml + mu
     wk.m_re[:, :] = 0.0
